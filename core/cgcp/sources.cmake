@@ -1,0 +1,1 @@
+# Sources of the cgcp area (paths relative to core/).

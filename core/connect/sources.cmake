@@ -1,0 +1,2 @@
+# Sources of the connect area (paths relative to core/).
+list(APPEND REGRASP_CORE_SOURCES)

@@ -1,0 +1,98 @@
+#pragma once
+// Collision world (const, built once per scene) and per-thread collision contexts (FCL 0.7).
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "regrasp/kinematics.h"
+#include "regrasp/scene.h"
+
+namespace fcl {
+template <typename S> class CollisionGeometry;
+template <typename S> class CollisionObject;
+}
+
+namespace regrasp {
+
+/// Where the movable object is for a check.
+struct ObjectState {
+  enum class Kind { Absent, Placed, Grasped };
+  Kind kind = Kind::Absent;
+  Pose pose = Pose::Identity();  // Placed: world pose. Grasped: object pose in the tool frame.
+  static ObjectState absent() { return {}; }
+  static ObjectState placed(const Pose& world) { return {Kind::Placed, world}; }
+  static ObjectState grasped(const Pose& inTool) { return {Kind::Grasped, inTool}; }
+};
+
+/// Shared, immutable collision geometry of a scene: BVHs, local bounds, the pair lists.
+class CollisionWorld {
+public:
+  explicit CollisionWorld(std::shared_ptr<const Scene> scene);
+  ~CollisionWorld();
+  const Scene& scene() const { return *scene_; }
+  std::shared_ptr<const Scene> scenePtr() const { return scene_; }
+
+  struct Body {  // one geometry of a link, obstacle or the object
+    std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+    Pose origin;                  // in its owner's frame
+    Eigen::AlignedBox3d bounds;   // local, in the geometry's own frame
+    int owner = -1;               // link index, obstacle index, or -1 for the object
+  };
+  std::vector<Body> linkBodies, obstacleBodies, objectBodies;
+  std::vector<Pose> obstaclePoses;          // world pose of each obstacle body
+  std::vector<Eigen::AlignedBox3d> obstacleWorldBounds;
+  std::vector<std::pair<int, int>> selfPairs;  // linkBodies index pairs, cheapest first
+  std::vector<bool> gripperBody;               // per linkBody: may touch the object when grasped
+  std::vector<bool> linkHasBodies;             // per link
+
+private:
+  std::shared_ptr<const Scene> scene_;
+};
+
+/// Counters of one context (the paper's "collision checks" statistic is `checks`).
+struct CollisionCounters {
+  std::uint64_t checks = 0;        // configuration validity checks
+  std::uint64_t narrowPhase = 0;   // fcl::collide calls after AABB culling
+};
+
+/// Per-thread mutable collision state: FCL objects, kinematic buffers, counters.
+class CollisionContext {
+public:
+  explicit CollisionContext(const CollisionWorld& world);
+  ~CollisionContext();
+  CollisionContext(const CollisionContext&) = delete;
+  CollisionContext& operator=(const CollisionContext&) = delete;
+
+  const CollisionWorld& world() const { return world_; }
+  const Scene& scene() const { return world_.scene(); }
+
+  /// Full validity: robot self + robot/obstacles + everything involving the object. One check.
+  bool valid(const VectorX& q, const ObjectState& object);
+  /// Robot alone among the static obstacles (self-collision included). One check.
+  bool robotValid(const VectorX& q);
+  /// Only the pairs involving the object (object/robot, object/obstacles). One check.
+  bool objectValid(const VectorX& q, const ObjectState& object);
+
+  /// Human-readable name of the last colliding pair ("link forearm vs obstacle wall").
+  const std::string& lastCollision() const { return lastCollision_; }
+  /// Kinematics of the last checked configuration.
+  const KinematicsData& kinematics() const { return kin_; }
+  KinematicsData& kinematics() { return kin_; }
+  CollisionCounters counters;
+
+private:
+  void updateRobot(const VectorX& q);
+  bool robotPairsFree();
+  bool objectPairsFree(const ObjectState& object);
+  bool collide(int kindA, int a, int kindB, int b);
+  const CollisionWorld& world_;
+  KinematicsData kin_;
+  std::vector<std::unique_ptr<fcl::CollisionObject<double>>> linkObjects_, obstacleObjects_,
+      objectObjects_;
+  std::vector<Eigen::AlignedBox3d> linkWorldBounds_, objectWorldBounds_;
+  std::string lastCollision_;
+};
+
+}  // namespace regrasp

@@ -1,0 +1,57 @@
+#pragma once
+// Forward kinematics, Jacobians and numerical inverse kinematics on a RobotModel.
+#include <random>
+#include <vector>
+
+#include "regrasp/robot_model.h"
+
+namespace regrasp {
+
+/// Mutable per-thread kinematic buffers for one RobotModel.
+struct KinematicsData {
+  explicit KinematicsData(const RobotModel& model);
+  std::vector<Pose> linkPoses;   // world frame, indexed like model.links()
+  std::vector<Pose> jointFrames; // world pose of each joint frame (after origin, before motion)
+  VectorX jointValues;           // scalar value of each 1-DoF joint incl. mimics (internal)
+};
+
+/// Computes every link pose. q: robot configuration (dim model.dof()); base: world pose of root.
+void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX& q,
+                       KinematicsData& data);
+
+/// 6 x dof Jacobian (rows: linear then angular velocity, world frame) of a point fixed to
+/// `link` at `tip` (link frame). Requires forwardKinematics on the same q first.
+Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
+                                                      const KinematicsData& data, int link,
+                                                      const Pose& tip = Pose::Identity());
+
+struct IkRequest {
+  int link = -1;                 // end-effector link
+  Pose tip = Pose::Identity();   // tool frame on that link
+  Pose target = Pose::Identity();// desired world pose of the tool frame
+  std::vector<int> variables;    // variables solved for; empty = the chain to `link`
+  int maxIterations = 100;
+  int restarts = 20;             // random restarts after the seed fails
+  int maxSolutions = 1;          // distinct solutions wanted (IK branches)
+  double tolerance = 1e-8;       // on the pose error norm (m, rad)
+  double distinctThreshold = 0.1;// two solutions are distinct beyond this joint distance
+};
+
+struct IkResult {
+  std::vector<VectorX> solutions;
+  int iterations = 0;
+  double bestResidual = 0.0;
+  bool ok() const { return !solutions.empty(); }
+};
+
+/// Damped least squares / Levenberg-Marquardt IK with joint limits and random restarts.
+/// q0: seed configuration (dim dof); unsolved variables keep their value from q0.
+IkResult solveIk(const RobotModel& model, const Pose& base, const IkRequest& request,
+                 const VectorX& q0, KinematicsData& data, std::mt19937_64& rng);
+
+/// Single local solve from q (no restarts): continues a solution along a path. Returns
+/// false when it does not converge within request.maxIterations.
+bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& request,
+                  VectorX& q, KinematicsData& data, double* residual = nullptr);
+
+}  // namespace regrasp

@@ -1,0 +1,84 @@
+#pragma once
+// The immutable planning problem: robot, obstacles, movable object, domains, start and goal.
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "regrasp/domains.h"
+#include "regrasp/robot_model.h"
+
+namespace regrasp {
+
+/// A static rigid body made of one or more geometries.
+struct Obstacle {
+  std::string name;
+  Pose pose = Pose::Identity();
+  std::vector<Geometry> geometries;
+};
+
+/// The one movable rigid object.
+struct MovableObject {
+  std::string name;
+  std::vector<Geometry> geometries;
+  double radius() const;  // bounding radius about its frame origin
+};
+
+/// How the object relates to the robot in a manipulation state.
+struct ManipulationState {
+  VectorX robot;             // robot configuration (dim robot dof)
+  enum class Mode { Placed, Grasped } mode = Mode::Placed;
+  int domain = -1;           // placement or grasp domain index
+  VectorX params;            // its parameters
+};
+
+/// Planner defaults read from the scene's `planner:` section.
+struct PlannerSettings {
+  double alpha = 0.9;
+  int ntry = 30;
+  std::uint64_t seed = 1;
+  double timeLimit = 60.0;     // s
+  double stepSize = 0.02;      // m: max displacement of any body point between checks
+  double maxJointStep = 0.3;   // rad: IK branch-jump bound along Type1 paths
+  int staticRoadmapNodes = 300;
+  int rrtMaxIterations = 2000;
+};
+
+/// Loaded scene; never modified after loadScene returns.
+class Scene {
+public:
+  std::string path;       // scene file
+  std::string name;
+  RobotModel robot;
+  Pose robotBase = Pose::Identity();
+  int endEffector = -1;             // link index
+  Pose tool = Pose::Identity();     // tool frame on the end-effector link
+  std::vector<int> gripperLinks;    // may touch the object while grasping
+  std::vector<int> passiveVariables;// solved by IK in closed chains (last 6 arm joints)
+  std::vector<int> activeVariables; // the rest
+  std::vector<std::pair<int, int>> disabledPairs;  // link pairs never checked
+  std::vector<Obstacle> obstacles;
+  MovableObject object;
+  std::vector<GraspDomain> grasps;
+  std::vector<PlacementDomain> placements;
+  ManipulationState start, goal;
+  PlannerSettings planner;
+  std::vector<std::string> warnings;
+
+  int graspIndex(const std::string& name) const;
+  int placementIndex(const std::string& name) const;
+  int obstacleIndex(const std::string& name) const;
+  /// World pose of the object in state s (placement, or FK of the robot with the grasp).
+  Pose objectPose(const ManipulationState& s, const VectorX& q) const;
+};
+
+struct SceneLoadOptions {
+  std::vector<std::string> packagePath;  // added to the scene's and REGRASP_PACKAGE_PATH
+  bool loadVisualMeshes = true;
+};
+
+/// Reads and validates a scene file. Throws LoadError(file, line, reason) on any bad input.
+std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadOptions& options = {});
+
+}  // namespace regrasp

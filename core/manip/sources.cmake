@@ -1,0 +1,1 @@
+# Sources of the manip area (paths relative to core/).

@@ -1,0 +1,1 @@
+# Tests of the cgcp area (use regrasp_test(name files...)).

@@ -1,0 +1,1 @@
+# Tests of the connect area (use regrasp_test(name files...)).

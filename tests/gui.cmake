@@ -1,0 +1,1 @@
+# Tests of the gui area (use regrasp_test(name files...)).

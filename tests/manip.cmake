@@ -1,0 +1,1 @@
+# Tests of the manip area (use regrasp_test(name files...)).
