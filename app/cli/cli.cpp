@@ -102,6 +102,7 @@ struct CommandEntry {
 // One row per sub-command; each area adds its own.
 const CommandEntry kCommands[] = {
     {"info", cmdInfo, "info SCENE                      describe a scene and check start/goal"},
+    {"explore", cmdExplore, "explore SCENE [--seed S] [--ntry N] [--out FILE.json] [--nodes]  CG∩CP visibility roadmap"},
 };
 
 void printUsage(std::ostream& os) {

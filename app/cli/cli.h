@@ -3,6 +3,7 @@
 #include <iosfwd>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,10 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-using CommandFn = int (*)(const Args& args, std::ostream& out, std::ostream& err);
 
 /// Sub-commands. Each parses its own options from the raw argument list.
 int cmdInfo(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int cmdExplore(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 
 /// Entry point: dispatches argv[1]; never throws (bad input becomes exit 2 with one
 /// `error: ...` line on err).

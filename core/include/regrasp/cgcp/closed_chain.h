@@ -1,0 +1,37 @@
+#pragma once
+// CG∩CP as a virtual closed chain (paper §4.2, §5.1): configurations, RLG-style sampling with
+// IK closure of the passive joints (Cortés, Siméon & Laumond 2002), and the Type1 local planner.
+#include <random>
+#include <vector>
+
+#include "regrasp/collision.h"
+#include "regrasp/motion.h"
+
+namespace regrasp {
+
+/// A configuration in CG∩CP: the robot grasps the object, which rests at a placement.
+struct CgcpConfig {
+  int grasp = -1;       // grasp domain index
+  VectorX qGrasp;       // its parameters
+  int placement = -1;   // placement domain index
+  VectorX qPlace;       // its parameters
+  VectorX q;            // robot configuration
+};
+
+/// Object world pose and tool target of a CG∩CP configuration: T_tool = Tp(qPlace) * Tg(qGrasp).
+Pose cgcpObjectPose(const Scene& scene, const CgcpConfig& c);
+Pose cgcpToolTarget(const Scene& scene, const CgcpConfig& c);
+/// Closure residual |FK(q) * tool - Tp * Tg| (pose error norm, m / rad).
+double cgcpResidual(const Scene& scene, const CgcpConfig& c, KinematicsData& data);
+/// The object states on each side of a CG∩CP configuration.
+ObjectState placedState(const Scene& scene, const CgcpConfig& c);
+ObjectState graspedState(const Scene& scene, const CgcpConfig& c);
+
+/// Robot configuration that variables outside the closed chain keep (e.g. finger joints): the
+/// scene's start configuration, or the zero vector within bounds when the start has none.
+VectorX cgcpReferenceConfiguration(const Scene& scene);
+/// Distance between two CG∩CP configurations: robot joint distance plus the Euclidean
+/// distances of the grasp and placement parameters (only meaningful for the same (i, j)).
+double cgcpDistance(const Scene& scene, const CgcpConfig& a, const CgcpConfig& b);
+
+}  // namespace regrasp
