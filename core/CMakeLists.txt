@@ -9,6 +9,8 @@ set(REGRASP_CORE_SOURCES
   src/scene.cpp
   src/collision.cpp
   src/stop.cpp
+  src/parameters.cpp
+  src/motion.cpp
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/cgcp/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/connect/sources.cmake)
@@ -18,4 +20,4 @@ add_library(regrasp_core STATIC ${REGRASP_CORE_SOURCES})
 target_include_directories(regrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(regrasp_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE fcl assimp::assimp yaml-cpp PkgConfig::URDFDOM)
+  PRIVATE fcl assimp::assimp yaml-cpp tinyxml2::tinyxml2 PkgConfig::URDFDOM)

@@ -44,6 +44,8 @@ public:
   std::vector<Pose> obstaclePoses;          // world pose of each obstacle body
   std::vector<Eigen::AlignedBox3d> obstacleWorldBounds;
   std::vector<std::pair<int, int>> selfPairs;  // linkBodies index pairs, cheapest first
+  std::vector<std::pair<int, int>> envPairs;   // (linkBody, obstacleBody) pairs that can change
+  std::vector<std::string> warnings;           // e.g. a fixed base link touching the floor
   std::vector<bool> gripperBody;               // per linkBody: may touch the object when grasped
   std::vector<bool> linkHasBodies;             // per link
 

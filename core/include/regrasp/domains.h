@@ -16,11 +16,13 @@ struct VirtualJoint {
   double lower = 0.0, upper = 0.0;
 };
 
-/// base * J1(p1) * J2(p2) * ...: a transform parametrised by one value per virtual joint.
-/// Zero joints = one fixed transform (a discrete grasp or placement).
+/// origin * J1(p1) * J2(p2) * ... * frame: a transform with one parameter per virtual joint.
+/// The joints act in the reference frame (`origin`); `frame` places the end frame on the last
+/// joint. Zero joints = one fixed transform (a discrete grasp or placement).
 class VirtualChain {
 public:
-  Pose base = Pose::Identity();
+  Pose origin = Pose::Identity();
+  Pose frame = Pose::Identity();
   std::vector<VirtualJoint> joints;
 
   int dimension() const { return static_cast<int>(joints.size()); }
@@ -43,7 +45,9 @@ struct GraspDomain {
 
 /// Placement class Tp_j(q_place): pose of the object frame in the world, resting on a support
 /// face. The face is a rectangle (`surfaceSize`) centred on `surface` with +z its outward
-/// normal; the chain maps face coordinates to the object frame.
+/// normal; the chain's joints move a contact frame on the face (typically x, y, and a rotation
+/// about z) and its `frame` is the object frame relative to that contact frame (which object
+/// face touches the support). Translation ranges along the face axes are clipped to the face.
 struct PlacementDomain {
   std::string name;
   std::string support;   // obstacle carrying the face

@@ -1,5 +1,6 @@
 #pragma once
 // Kinematic tree of a robot, built from URDF (urdfdom) with collision and visual geometry.
+#include <array>
 #include <functional>
 #include <map>
 #include <optional>
@@ -97,7 +98,7 @@ public:
   VectorX difference(const VectorX& a, const VectorX& b) const;
   /// a + t (b - a) along the shortest route.
   VectorX interpolate(const VectorX& a, const VectorX& b, double t) const;
-  /// Euclidean norm of difference(a, b) weighted by `weights` when given.
+  /// Euclidean norm of difference(a, b).
   double distance(const VectorX& a, const VectorX& b) const;
 
 private:
@@ -109,6 +110,7 @@ private:
   std::map<std::string, int> linkByName_, jointByName_;
   std::vector<std::string> warnings_;
   std::vector<std::vector<bool>> movesWith_;  // [link][variable]
+  std::array<double, 4> planarBounds_{0, 0, 0, 0};  // of a base added by addPlanarBase
 };
 
 }  // namespace regrasp

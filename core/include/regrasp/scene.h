@@ -43,6 +43,10 @@ struct PlannerSettings {
   double maxJointStep = 0.3;   // rad: IK branch-jump bound along Type1 paths
   int staticRoadmapNodes = 300;
   int rrtMaxIterations = 2000;
+  int staticRoadmapNeighbors = 10;  // k of the static roadmap's k-nearest rule (and query links)
+  double rrtRange = 0.5;       // rad: RRT-Connect extension step in joint space
+  int ikRestarts = 40;         // random IK restarts per closed-chain sample (CG∩CP)
+  int ikBranches = 8;          // distinct IK branches kept per closed-chain sample
 };
 
 /// Loaded scene; never modified after loadScene returns.

@@ -1,0 +1,206 @@
+#include "regrasp/kinematics.h"
+
+#include <stdexcept>
+
+namespace regrasp {
+
+KinematicsData::KinematicsData(const RobotModel& model)
+    : linkPoses(model.links().size(), Pose::Identity()),
+      jointFrames(model.joints().size(), Pose::Identity()),
+      jointValues(VectorX::Zero(static_cast<Eigen::Index>(model.joints().size()))) {}
+
+namespace {
+
+double jointValue(const RobotModel& model, const VectorX& q, int ji, int depth = 0) {
+  const Joint& j = model.joints()[ji];
+  if (j.mimicJoint >= 0) {
+    if (depth > 16) throw std::runtime_error("mimic joints form a cycle at '" + j.name + "'");
+    return j.mimicMultiplier * jointValue(model, q, j.mimicJoint, depth + 1) + j.mimicOffset;
+  }
+  return j.variableCount == 1 ? q[j.firstVariable] : 0.0;
+}
+
+Mat3 planarFrame(const Joint& j) { return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix(); }
+
+Pose jointMotion(const Joint& j, const VectorX& q, double value) {
+  Pose m = Pose::Identity();
+  switch (j.type) {
+    case JointType::Fixed: break;
+    case JointType::Revolute:
+    case JointType::Continuous: m.linear() = Eigen::AngleAxisd(value, j.axis).toRotationMatrix(); break;
+    case JointType::Prismatic: m.translation() = value * j.axis; break;
+    case JointType::Planar: {
+      const int v = j.firstVariable;
+      const Mat3 r = planarFrame(j);
+      m.translation() = r * Vec3(q[v], q[v + 1], 0.0);
+      m.linear() = r * Eigen::AngleAxisd(q[v + 2], Vec3::UnitZ()).toRotationMatrix() * r.transpose();
+      break;
+    }
+    case JointType::Floating: {
+      const int v = j.firstVariable;
+      m = poseFromXyzRpy(Vec3(q[v], q[v + 1], q[v + 2]), Vec3(q[v + 3], q[v + 4], q[v + 5]));
+      break;
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX& q, KinematicsData& data) {
+  if (q.size() != model.dof())
+    throw std::invalid_argument("forwardKinematics: q has " + std::to_string(q.size()) + " values, the robot " +
+                                std::to_string(model.dof()));
+  const auto& joints = model.joints();
+  data.linkPoses[0] = base;
+  for (std::size_t ji = 0; ji < joints.size(); ++ji) {
+    const Joint& j = joints[ji];
+    const double value = (j.type == JointType::Planar || j.type == JointType::Floating)
+                             ? 0.0
+                             : jointValue(model, q, static_cast<int>(ji));
+    data.jointValues[static_cast<Eigen::Index>(ji)] = value;
+    data.jointFrames[ji] = data.linkPoses[j.parentLink] * j.origin;
+    data.linkPoses[j.childLink] = data.jointFrames[ji] * jointMotion(j, q, value);
+  }
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
+                                                      const Pose& tip) {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.dof());
+  const Vec3 p = (data.linkPoses[link] * tip).translation();
+  const auto& joints = model.joints();
+  for (int ji = model.links()[link].parentJoint; ji >= 0; ji = model.links()[joints[ji].parentLink].parentJoint) {
+    const Joint& j = joints[ji];
+    const Pose& f = data.jointFrames[ji];
+    // A mimic joint feeds the column of the variable it follows, scaled by its multiplier.
+    int var = j.firstVariable;
+    double scale = 1.0;
+    if (j.mimicJoint >= 0) {
+      int src = ji;
+      while (joints[src].mimicJoint >= 0) {
+        scale *= joints[src].mimicMultiplier;
+        src = joints[src].mimicJoint;
+      }
+      if (joints[src].variableCount != 1) continue;
+      var = joints[src].firstVariable;
+    }
+    switch (j.type) {
+      case JointType::Fixed: break;
+      case JointType::Revolute:
+      case JointType::Continuous: {
+        const Vec3 w = f.linear() * j.axis;
+        J.block<3, 1>(0, var) += scale * w.cross(p - f.translation());
+        J.block<3, 1>(3, var) += scale * w;
+        break;
+      }
+      case JointType::Prismatic: J.block<3, 1>(0, var) += scale * (f.linear() * j.axis); break;
+      case JointType::Planar: {
+        const Mat3 r = f.linear() * planarFrame(j);
+        const Vec3 origin = data.linkPoses[j.childLink].translation();
+        J.block<3, 1>(0, var) += r.col(0);
+        J.block<3, 1>(0, var + 1) += r.col(1);
+        J.block<3, 1>(0, var + 2) += r.col(2).cross(p - origin);
+        J.block<3, 1>(3, var + 2) += r.col(2);
+        break;
+      }
+      case JointType::Floating: {
+        const Mat3 r = f.linear();
+        const Pose& child = data.linkPoses[j.childLink];
+        const Vec3 origin = child.translation();
+        for (int k = 0; k < 3; ++k) J.block<3, 1>(0, var + k) += r.col(k);
+        // R = Rz(yaw) Ry(pitch) Rx(roll): angular velocity columns for roll, pitch, yaw rates.
+        const Vec3 rpy = rpyFromRotation(r.transpose() * child.linear());
+        const Mat3 rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
+        const Mat3 ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
+        const Vec3 w[3] = {r * rz * ry * Vec3::UnitX(), r * rz * Vec3::UnitY(), r * Vec3::UnitZ()};
+        for (int k = 0; k < 3; ++k) {
+          J.block<3, 1>(0, var + 3 + k) += w[k].cross(p - origin);
+          J.block<3, 1>(3, var + 3 + k) += w[k];
+        }
+        break;
+      }
+    }
+  }
+  return J;
+}
+
+namespace {
+
+std::vector<int> solvedVariables(const RobotModel& model, const IkRequest& r) {
+  return r.variables.empty() ? model.chainVariables(r.link) : r.variables;
+}
+
+}  // namespace
+
+bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& request, VectorX& q, KinematicsData& data,
+                  double* residual) {
+  const std::vector<int> vars = solvedVariables(model, request);
+  const int n = static_cast<int>(vars.size());
+  forwardKinematics(model, base, q, data);
+  Eigen::Matrix<double, 6, 1> e = poseError(data.linkPoses[request.link] * request.tip, request.target);
+  double err = e.norm();
+  double lambda = 1e-3;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Js(6, n);
+  VectorX trial = q;
+  for (int it = 0; it < request.maxIterations && err > request.tolerance; ++it) {
+    const auto J = linkJacobian(model, data, request.link, request.tip);
+    for (int k = 0; k < n; ++k) Js.col(k) = J.col(vars[k]);
+    bool improved = false;
+    // Levenberg-Marquardt: grow the damping until the step reduces the error.
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      const Eigen::Matrix<double, 6, 6> A = Js * Js.transpose() + lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity();
+      VectorX dq = Js.transpose() * A.ldlt().solve(e);
+      const double norm = dq.norm();
+      if (norm > 0.5) dq *= 0.5 / norm;  // trust region: large steps jump between IK branches
+      trial = q;
+      for (int k = 0; k < n; ++k) trial[vars[k]] += dq[k];
+      model.enforceBounds(trial);
+      forwardKinematics(model, base, trial, data);
+      const auto et = poseError(data.linkPoses[request.link] * request.tip, request.target);
+      if (et.norm() < err) {
+        q = trial;
+        e = et;
+        err = et.norm();
+        lambda = std::max(1e-6, lambda * 0.3);
+        improved = true;
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!improved) break;
+  }
+  forwardKinematics(model, base, q, data);
+  if (residual) *residual = err;
+  return err <= request.tolerance;
+}
+
+IkResult solveIk(const RobotModel& model, const Pose& base, const IkRequest& request, const VectorX& q0,
+                 KinematicsData& data, std::mt19937_64& rng) {
+  if (request.link < 0 || request.link >= static_cast<int>(model.links().size()))
+    throw std::invalid_argument("solveIk: invalid end-effector link");
+  IkResult result;
+  result.bestResidual = std::numeric_limits<double>::infinity();
+  const std::vector<int> vars = solvedVariables(model, request);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int attempt = 0; attempt <= request.restarts; ++attempt) {
+    VectorX q = q0;
+    if (attempt > 0) {
+      for (int v : vars) {
+        const Variable& var = model.variables()[v];
+        q[v] = var.lower + unit(rng) * (var.upper - var.lower);
+      }
+    }
+    double res = 0;
+    const bool ok = solveIkLocal(model, base, request, q, data, &res);
+    result.bestResidual = std::min(result.bestResidual, res);
+    if (!ok) continue;
+    bool distinct = true;
+    for (const auto& s : result.solutions)
+      if (model.distance(s, q) < request.distinctThreshold) distinct = false;
+    if (distinct) result.solutions.push_back(q);
+    if (static_cast<int>(result.solutions.size()) >= request.maxSolutions) break;
+  }
+  return result;
+}
+
+}  // namespace regrasp

@@ -1,0 +1,142 @@
+#include "regrasp/motion.h"
+
+#include <cmath>
+#include <deque>
+
+namespace regrasp {
+
+namespace {
+
+// Largest distance from a link frame to any point of its collision geometry.
+double linkReach(const Link& link) {
+  double r = 0.0;
+  for (const auto& g : link.collision) {
+    const auto b = g.shape.localBounds();
+    for (int c = 0; c < 8; ++c)
+      r = std::max(r, (g.origin * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
+  }
+  return r;
+}
+
+// Largest distance between the tool frame and any object point over the grasp domains, sampled
+// on a 3^d grid of each domain's parameter box.
+double carriedReach(const Scene& s) {
+  const double objectRadius = s.object.radius();
+  double best = 0.0;
+  for (const auto& g : s.grasps) {
+    const int d = g.chain.dimension();
+    int count = 1;
+    for (int i = 0; i < d; ++i) count *= 3;
+    for (int k = 0; k < count; ++k) {
+      VectorX p(d);
+      int code = k;
+      for (int i = 0; i < d; ++i, code /= 3) {
+        const auto& j = g.chain.joints[i];
+        p[i] = j.lower + 0.5 * (code % 3) * (j.upper - j.lower);
+      }
+      best = std::max(best, g.eeInObject(p).translation().norm() + objectRadius);
+    }
+  }
+  return s.tool.translation().norm() + best;
+}
+
+}  // namespace
+
+MotionMetric::MotionMetric(const Scene& scene) : model_(scene.robot) {
+  const RobotModel& m = scene.robot;
+  const auto& joints = m.joints();
+  const auto& links = m.links();
+  const double carried = carriedReach(scene);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<double> linkR(links.size()), jointR(joints.size(), 0.0);
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      linkR[l] = linkReach(links[l]);
+      if (pass == 1 && static_cast<int>(l) == scene.endEffector) linkR[l] = std::max(linkR[l], carried);
+    }
+    // Joints are stored parents-first: a reverse sweep sees children before parents.
+    std::vector<double> subtree(linkR);
+    for (int ji = static_cast<int>(joints.size()) - 1; ji >= 0; --ji) {
+      const Joint& j = joints[ji];
+      jointR[ji] = subtree[j.childLink];
+      subtree[j.parentLink] = std::max(subtree[j.parentLink], j.origin.translation().norm() + jointR[ji]);
+    }
+    VectorX arms = VectorX::Zero(m.dof());
+    for (std::size_t ji = 0; ji < joints.size(); ++ji) {
+      const Joint& j = joints[ji];
+      int var = j.firstVariable;
+      double scale = 1.0;
+      if (j.mimicJoint >= 0) {
+        int src = static_cast<int>(ji);
+        while (joints[src].mimicJoint >= 0) {
+          scale *= std::abs(joints[src].mimicMultiplier);
+          src = joints[src].mimicJoint;
+        }
+        if (joints[src].variableCount != 1) continue;
+        var = joints[src].firstVariable;
+      }
+      switch (j.type) {
+        case JointType::Fixed: break;
+        case JointType::Revolute:
+        case JointType::Continuous: arms[var] += scale * jointR[ji]; break;
+        case JointType::Prismatic: arms[var] += scale; break;
+        case JointType::Planar:
+          arms[var] += 1.0;
+          arms[var + 1] += 1.0;
+          arms[var + 2] += jointR[ji];
+          break;
+        case JointType::Floating:
+          for (int k = 0; k < 3; ++k) arms[var + k] += 1.0;
+          for (int k = 3; k < 6; ++k) arms[var + k] += jointR[ji];
+          break;
+      }
+    }
+    (pass == 0 ? arms_ : armsCarrying_) = arms;
+  }
+}
+
+double MotionMetric::displacementBound(const VectorX& a, const VectorX& b, bool carrying) const {
+  return model_.difference(a, b).cwiseAbs().dot(carrying ? armsCarrying_ : arms_);
+}
+
+int MotionMetric::steps(const VectorX& a, const VectorX& b, double step, bool carrying) const {
+  const double d = displacementBound(a, b, carrying);
+  return std::max(1, static_cast<int>(std::ceil(d / step)));
+}
+
+bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& object, CheckScope scope) {
+  switch (scope) {
+    case CheckScope::Full: return ctx.valid(q, object);
+    case CheckScope::RobotOnly: return ctx.robotValid(q);
+    case CheckScope::ObjectOnly: return ctx.objectValid(q, object);
+  }
+  return false;
+}
+
+bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
+                  const ObjectState& object, const SegmentCheck& check) {
+  const RobotModel& m = ctx.scene().robot;
+  const bool carrying = object.kind == ObjectState::Kind::Grasped && check.scope != CheckScope::RobotOnly;
+  const int n = metric.steps(a, b, check.step, carrying);
+  if (check.checkEnds && (!stateValid(ctx, a, object, check.scope) || !stateValid(ctx, b, object, check.scope)))
+    return false;
+  // Bisection order: the midpoint first, then the quarter points, ... (rejects ~20x sooner).
+  std::deque<std::pair<int, int>> intervals{{0, n}};
+  while (!intervals.empty()) {
+    auto [lo, hi] = intervals.front();
+    intervals.pop_front();
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    if (!stateValid(ctx, m.interpolate(a, b, static_cast<double>(mid) / n), object, check.scope)) return false;
+    intervals.emplace_back(lo, mid);
+    intervals.emplace_back(mid, hi);
+  }
+  return true;
+}
+
+double pathLength(const RobotModel& model, const std::vector<VectorX>& path) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) l += model.distance(path[i - 1], path[i]);
+  return l;
+}
+
+}  // namespace regrasp

@@ -1,0 +1,69 @@
+#include "regrasp/parameters.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace regrasp {
+
+const std::vector<ParameterDecl>& plannerParameters() {
+  using K = ParameterDecl::Kind;
+  static const std::vector<ParameterDecl> table = {
+      {"alpha", K::Real, 0.0, 1.0, "weight of CG∩CP (Type1) expansion: Prob(Type1) = alpha (1 - cov)",
+       [](const PlannerSettings& s) { return s.alpha; }, [](PlannerSettings& s, double v) { s.alpha = v; }},
+      {"ntry", K::Integer, 1, 1e6, "consecutive failed expansions before the roadmap is deemed complete",
+       [](const PlannerSettings& s) { return double(s.ntry); }, [](PlannerSettings& s, double v) { s.ntry = int(v); }},
+      {"seed", K::Integer, 0, 9007199254740992.0, "random seed (same seed, same roadmap and path)",
+       [](const PlannerSettings& s) { return double(s.seed); },
+       [](PlannerSettings& s, double v) { s.seed = static_cast<std::uint64_t>(v); }},
+      {"time_limit", K::Real, 0.0, 1e6, "seconds before the planner gives up",
+       [](const PlannerSettings& s) { return s.timeLimit; }, [](PlannerSettings& s, double v) { s.timeLimit = v; }},
+      {"step_size", K::Real, 1e-4, 1.0, "largest displacement (m) of any body point between two collision checks",
+       [](const PlannerSettings& s) { return s.stepSize; }, [](PlannerSettings& s, double v) { s.stepSize = v; }},
+      {"max_joint_step", K::Real, 1e-3, 3.2, "largest joint change (rad) between Type1 steps; above it is an IK branch jump",
+       [](const PlannerSettings& s) { return s.maxJointStep; }, [](PlannerSettings& s, double v) { s.maxJointStep = v; }},
+      {"static_roadmap_nodes", K::Integer, 0, 1e6, "nodes of the static roadmap of the robot among the obstacles",
+       [](const PlannerSettings& s) { return double(s.staticRoadmapNodes); },
+       [](PlannerSettings& s, double v) { s.staticRoadmapNodes = int(v); }},
+      {"rrt_max_iterations", K::Integer, 1, 1e7, "RRT-Connect iterations allowed per repair or fallback query",
+       [](const PlannerSettings& s) { return double(s.rrtMaxIterations); },
+       [](PlannerSettings& s, double v) { s.rrtMaxIterations = int(v); }},
+      {"static_roadmap_neighbors", K::Integer, 1, 1000, "k nearest nodes linked to each static-roadmap node and query end",
+       [](const PlannerSettings& s) { return double(s.staticRoadmapNeighbors); },
+       [](PlannerSettings& s, double v) { s.staticRoadmapNeighbors = int(v); }},
+      {"rrt_range", K::Real, 1e-3, 10.0, "RRT-Connect extension step (rad, joint space)",
+       [](const PlannerSettings& s) { return s.rrtRange; }, [](PlannerSettings& s, double v) { s.rrtRange = v; }},
+      {"ik_restarts", K::Integer, 0, 1e5, "random IK restarts per closed-chain (CG∩CP) sample",
+       [](const PlannerSettings& s) { return double(s.ikRestarts); },
+       [](PlannerSettings& s, double v) { s.ikRestarts = int(v); }},
+      {"ik_branches", K::Integer, 1, 1000, "distinct IK branches kept per closed-chain (CG∩CP) sample",
+       [](const PlannerSettings& s) { return double(s.ikBranches); },
+       [](PlannerSettings& s, double v) { s.ikBranches = int(v); }},
+  };
+  return table;
+}
+
+const ParameterDecl* findParameter(const std::string& name) {
+  for (const auto& d : plannerParameters())
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+void setParameter(PlannerSettings& settings, const ParameterDecl& decl, double value) {
+  std::ostringstream os;
+  if (!std::isfinite(value)) {
+    os << decl.name << " must be a finite number";
+    throw std::invalid_argument(os.str());
+  }
+  if (decl.kind == ParameterDecl::Kind::Integer && value != std::floor(value)) {
+    os << decl.name << " must be an integer, got " << value;
+    throw std::invalid_argument(os.str());
+  }
+  if (value < decl.min || value > decl.max) {
+    os << decl.name << " = " << value << " is outside [" << decl.min << ", " << decl.max << "]";
+    throw std::invalid_argument(os.str());
+  }
+  decl.set(settings, value);
+}
+
+}  // namespace regrasp

@@ -1,0 +1,384 @@
+#include "regrasp/robot_model.h"
+
+#include <console_bridge/console.h>
+#include <sys/stat.h>
+#include <tinyxml2.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "regrasp/error.h"
+
+namespace regrasp {
+
+namespace {
+
+bool fileExists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string joinPath(const std::string& dir, const std::string& rest) {
+  if (dir.empty() || (!rest.empty() && rest[0] == '/')) return rest;
+  return dir.back() == '/' ? dir + rest : dir + "/" + rest;
+}
+
+std::string dirName(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::string baseName(const std::string& path) {
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/') p.pop_back();
+  auto slash = p.find_last_of('/');
+  return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+Pose toPose(const urdf::Pose& p) {
+  Pose t = Pose::Identity();
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  t.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+}  // namespace
+
+std::string PathResolver::resolve(const std::string& uri, const std::string& context) const {
+  const std::string pkg = "package://";
+  const std::string file = "file://";
+  if (uri.compare(0, pkg.size(), pkg) == 0) {
+    std::string rest = uri.substr(pkg.size());
+    auto slash = rest.find('/');
+    std::string name = rest.substr(0, slash);
+    std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    for (const auto& entry : packagePath) {
+      // Entries are either a folder holding package folders, a package folder itself, or
+      // NAME=DIR mapping one package name to its root.
+      auto eq = entry.find('=');
+      if (eq != std::string::npos) {
+        if (entry.substr(0, eq) == name && fileExists(joinPath(entry.substr(eq + 1), inside)))
+          return joinPath(entry.substr(eq + 1), inside);
+        continue;
+      }
+      if (fileExists(joinPath(joinPath(entry, name), inside))) return joinPath(joinPath(entry, name), inside);
+      if (baseName(entry) == name && fileExists(joinPath(entry, inside))) return joinPath(entry, inside);
+    }
+    std::string searched;
+    for (const auto& e : packagePath) searched += (searched.empty() ? "" : ", ") + e;
+    throw LoadError(context, 0, "cannot resolve '" + uri + "': package '" + name + "' not found in the package path [" +
+                                    searched + "] (scene key robot.package_path or REGRASP_PACKAGE_PATH)");
+  }
+  std::string path = uri.compare(0, file.size(), file) == 0 ? uri.substr(file.size()) : joinPath(baseDir, uri);
+  if (!fileExists(path)) throw LoadError(context, 0, "file not found: '" + uri + "' (resolved to " + path + ")");
+  return path;
+}
+
+RobotModel RobotModel::fromUrdfFile(const std::string& path, const RobotLoadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw LoadError(path, 0, "cannot open URDF file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  RobotLoadOptions opts = options;
+  opts.resolver.baseDir = dirName(path);
+  return fromUrdfString(ss.str(), path, opts);
+}
+
+RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& sourceName,
+                                      const RobotLoadOptions& options) {
+  // urdfdom reports no line numbers; tinyxml2 does, so syntax errors are found first here.
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw LoadError(sourceName, doc.ErrorLineNum(), std::string("XML syntax error: ") + doc.ErrorStr());
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  if (!urdf) throw LoadError(sourceName, 0, "not a valid URDF robot (urdfdom rejected it: check links, joints and limits)");
+  if (!urdf->getRoot()) throw LoadError(sourceName, 0, "URDF has no root link");
+
+  RobotModel m;
+  m.name_ = urdf->getName();
+
+  auto color = [&](const urdf::VisualSharedPtr& v) -> Eigen::Vector4d {
+    if (v && v->material) {
+      urdf::MaterialSharedPtr mat = v->material;
+      if (auto named = urdf->getMaterial(mat->name)) mat = named;
+      const auto& c = mat->color;
+      if (c.r != 0 || c.g != 0 || c.b != 0 || c.a != 1) return {c.r, c.g, c.b, c.a > 0 ? c.a : 1.0};
+    }
+    return {0.7, 0.7, 0.72, 1.0};
+  };
+
+  auto makeGeometry = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const std::string& linkName,
+                          bool visual, Geometry& out) -> bool {
+    out.origin = toPose(origin);
+    if (!g) return false;
+    switch (g->type) {
+      case urdf::Geometry::SPHERE: {
+        auto s = std::static_pointer_cast<urdf::Sphere>(g);
+        out.shape.type = Shape::Type::Sphere;
+        out.shape.radius = s->radius;
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        auto b = std::static_pointer_cast<urdf::Box>(g);
+        out.shape.type = Shape::Type::Box;
+        out.shape.size = Vec3(b->dim.x, b->dim.y, b->dim.z);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        auto c = std::static_pointer_cast<urdf::Cylinder>(g);
+        out.shape.type = Shape::Type::Cylinder;
+        out.shape.radius = c->radius;
+        out.shape.length = c->length;
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        auto mg = std::static_pointer_cast<urdf::Mesh>(g);
+        out.shape.type = Shape::Type::Mesh;
+        MeshLoadOptions mo = options.mesh;
+        mo.scale = Vec3(mg->scale.x, mg->scale.y, mg->scale.z);
+        const std::string what = std::string(visual ? "visual" : "collision") + " mesh of link '" + linkName + "'";
+        try {
+          std::string path = options.resolver.resolve(mg->filename, sourceName);
+          out.shape.mesh = loadMesh(path, mo);
+        } catch (const LoadError& e) {
+          if (!visual) throw LoadError(sourceName, 0, what + ": " + e.reason() + " [" + e.file() + "]");
+          m.warnings_.push_back(sourceName + ": " + what + " missing (" + e.reason() + "); drawn as a placeholder");
+          out.shape.type = Shape::Type::Sphere;
+          out.shape.radius = 0.03;
+          out.placeholder = true;
+        }
+        break;
+      }
+    }
+    return true;
+  };
+
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> addLink = [&](const urdf::LinkConstSharedPtr& l, int parentJoint) {
+    Link link;
+    link.name = l->name;
+    link.parentJoint = parentJoint;
+    for (const auto& c : l->collision_array) {
+      Geometry g;
+      if (makeGeometry(c->geometry, c->origin, l->name, false, g)) link.collision.push_back(g);
+    }
+    if (options.loadVisualMeshes) {
+      for (const auto& v : l->visual_array) {
+        Geometry g;
+        if (makeGeometry(v->geometry, v->origin, l->name, true, g)) {
+          g.rgba = color(v);
+          link.visual.push_back(g);
+        }
+      }
+    }
+    const int index = static_cast<int>(m.links_.size());
+    m.links_.push_back(std::move(link));
+    m.linkByName_[l->name] = index;
+    for (const auto& child : l->child_links) {
+      const auto& uj = child->parent_joint;
+      Joint j;
+      j.name = uj->name;
+      j.parentLink = index;
+      j.origin = toPose(uj->parent_to_joint_origin_transform);
+      j.axis = Vec3(uj->axis.x, uj->axis.y, uj->axis.z);
+      if (j.axis.norm() < 1e-12) j.axis = Vec3::UnitX();
+      j.axis.normalize();
+      switch (uj->type) {
+        case urdf::Joint::REVOLUTE: j.type = JointType::Revolute; break;
+        case urdf::Joint::CONTINUOUS: j.type = JointType::Continuous; break;
+        case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
+        case urdf::Joint::PLANAR: j.type = JointType::Planar; break;
+        case urdf::Joint::FLOATING: j.type = JointType::Floating; break;
+        case urdf::Joint::FIXED: j.type = JointType::Fixed; break;
+        default: throw LoadError(sourceName, 0, "joint '" + uj->name + "' has an unsupported type");
+      }
+      if (uj->limits) {
+        j.lower = uj->limits->lower;
+        j.upper = uj->limits->upper;
+      }
+      if ((j.type == JointType::Revolute || j.type == JointType::Prismatic) && !(j.lower <= j.upper))
+        throw LoadError(sourceName, 0, "joint '" + uj->name + "' has an empty range [" + std::to_string(j.lower) +
+                                           ", " + std::to_string(j.upper) + "]");
+      if (uj->mimic) {
+        j.mimicMultiplier = uj->mimic->multiplier;
+        j.mimicOffset = uj->mimic->offset;
+        j.mimicJoint = -2;  // resolved once every joint exists
+      }
+      const int ji = static_cast<int>(m.joints_.size());
+      m.joints_.push_back(j);
+      m.jointByName_[j.name] = ji;
+      const int childIndex = static_cast<int>(m.links_.size());
+      m.joints_[ji].childLink = childIndex;
+      addLink(child, ji);
+      (void)childIndex;
+    }
+  };
+  addLink(urdf->getRoot(), -1);
+
+  // Mimic targets and variables.
+  for (auto& j : m.joints_) {
+    if (j.mimicJoint != -2) continue;
+    auto uj = urdf->getJoint(j.name);
+    auto it = m.jointByName_.find(uj->mimic->joint_name);
+    if (it == m.jointByName_.end())
+      throw LoadError(sourceName, 0, "joint '" + j.name + "' mimics unknown joint '" + uj->mimic->joint_name + "'");
+    j.mimicJoint = it->second;
+  }
+  m.finalize();
+  return m;
+}
+
+void RobotModel::addPlanarBase(double xmin, double xmax, double ymin, double ymax) {
+  if (!links_.empty() && links_[0].parentJoint != -1) return;
+  // Shift every index by one link and one joint: new root "world" + planar joint.
+  for (auto& l : links_) l.parentJoint += 1;
+  links_[0].parentJoint = 0;
+  for (auto& j : joints_) {
+    j.parentLink += 1;
+    j.childLink += 1;
+    if (j.mimicJoint >= 0) j.mimicJoint += 1;
+  }
+  Link world;
+  world.name = "world";
+  links_.insert(links_.begin(), world);
+  Joint base;
+  base.name = "base_planar";
+  base.type = JointType::Planar;
+  base.parentLink = 0;
+  base.childLink = 1;
+  base.lower = 0;
+  base.upper = 0;
+  joints_.insert(joints_.begin(), base);
+  planarBounds_ = {xmin, xmax, ymin, ymax};
+  linkByName_.clear();
+  jointByName_.clear();
+  for (std::size_t i = 0; i < links_.size(); ++i) linkByName_[links_[i].name] = static_cast<int>(i);
+  for (std::size_t i = 0; i < joints_.size(); ++i) jointByName_[joints_[i].name] = static_cast<int>(i);
+  finalize();
+}
+
+void RobotModel::finalize() {
+  variables_.clear();
+  for (std::size_t ji = 0; ji < joints_.size(); ++ji) {
+    Joint& j = joints_[ji];
+    j.firstVariable = static_cast<int>(variables_.size());
+    j.variableCount = 0;
+    if (j.mimicJoint >= 0 || j.type == JointType::Fixed) continue;
+    auto add = [&](const std::string& n, double lo, double hi, bool cont, bool angular) {
+      Variable v;
+      v.name = n;
+      v.lower = lo;
+      v.upper = hi;
+      v.continuous = cont;
+      v.angular = angular;
+      v.joint = static_cast<int>(ji);
+      variables_.push_back(v);
+      ++j.variableCount;
+    };
+    switch (j.type) {
+      case JointType::Revolute: add(j.name, j.lower, j.upper, false, true); break;
+      case JointType::Continuous: add(j.name, -kPi, kPi, true, true); break;
+      case JointType::Prismatic: add(j.name, j.lower, j.upper, false, false); break;
+      case JointType::Planar: {
+        const bool own = ji == 0 && planarBounds_[1] > planarBounds_[0];
+        add(j.name + "_x", own ? planarBounds_[0] : -10.0, own ? planarBounds_[1] : 10.0, false, false);
+        add(j.name + "_y", own ? planarBounds_[2] : -10.0, own ? planarBounds_[3] : 10.0, false, false);
+        add(j.name + "_yaw", -kPi, kPi, true, true);
+        break;
+      }
+      case JointType::Floating:
+        add(j.name + "_x", -10, 10, false, false);
+        add(j.name + "_y", -10, 10, false, false);
+        add(j.name + "_z", -10, 10, false, false);
+        add(j.name + "_roll", -kPi, kPi, true, true);
+        add(j.name + "_pitch", -kPi / 2, kPi / 2, false, true);
+        add(j.name + "_yaw", -kPi, kPi, true, true);
+        break;
+      case JointType::Fixed: break;
+    }
+  }
+  // movesWith_[link][var]: the variable's joint (or a joint mimicking it) is an ancestor.
+  movesWith_.assign(links_.size(), std::vector<bool>(variables_.size(), false));
+  for (std::size_t li = 0; li < links_.size(); ++li) {
+    for (int ji = links_[li].parentJoint; ji >= 0; ji = links_[joints_[ji].parentLink].parentJoint) {
+      const Joint& j = joints_[ji];
+      const Joint& src = j.mimicJoint >= 0 ? joints_[j.mimicJoint] : j;
+      for (int k = 0; k < src.variableCount; ++k) movesWith_[li][src.firstVariable + k] = true;
+    }
+  }
+}
+
+int RobotModel::linkIndex(const std::string& n) const {
+  auto it = linkByName_.find(n);
+  return it == linkByName_.end() ? -1 : it->second;
+}
+int RobotModel::jointIndex(const std::string& n) const {
+  auto it = jointByName_.find(n);
+  return it == jointByName_.end() ? -1 : it->second;
+}
+int RobotModel::variableIndex(const std::string& n) const {
+  for (std::size_t i = 0; i < variables_.size(); ++i)
+    if (variables_[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<int> RobotModel::chainVariables(int link) const {
+  std::vector<int> out;
+  for (int v = 0; v < dof(); ++v)
+    if (movesWith_[link][v]) out.push_back(v);
+  return out;  // variables are numbered parents-first, so this is root-to-tip order
+}
+
+bool RobotModel::linkMovesWith(int link, int variable) const { return movesWith_[link][variable]; }
+
+bool RobotModel::adjacent(int a, int b) const {
+  // Climb through fixed joints to the rigid group's top link, then allow one movable joint.
+  auto top = [&](int l) {
+    while (links_[l].parentJoint >= 0 && joints_[links_[l].parentJoint].type == JointType::Fixed)
+      l = joints_[links_[l].parentJoint].parentLink;
+    return l;
+  };
+  int ta = top(a), tb = top(b);
+  if (ta == tb) return true;
+  auto parentGroup = [&](int t) { return links_[t].parentJoint >= 0 ? top(joints_[links_[t].parentJoint].parentLink) : -1; };
+  return parentGroup(ta) == tb || parentGroup(tb) == ta;
+}
+
+void RobotModel::enforceBounds(VectorX& q) const {
+  for (int i = 0; i < dof(); ++i) {
+    const Variable& v = variables_[i];
+    q[i] = v.continuous ? wrapAngle(q[i]) : std::min(v.upper, std::max(v.lower, q[i]));
+  }
+}
+
+bool RobotModel::withinBounds(const VectorX& q, double tol) const {
+  if (q.size() != dof() || !q.allFinite()) return false;
+  for (int i = 0; i < dof(); ++i) {
+    const Variable& v = variables_[i];
+    if (v.continuous) continue;
+    if (q[i] < v.lower - tol || q[i] > v.upper + tol) return false;
+  }
+  return true;
+}
+
+VectorX RobotModel::difference(const VectorX& a, const VectorX& b) const {
+  VectorX d = b - a;
+  for (int i = 0; i < dof(); ++i)
+    if (variables_[i].continuous) d[i] = wrapAngle(d[i]);
+  return d;
+}
+
+VectorX RobotModel::interpolate(const VectorX& a, const VectorX& b, double t) const {
+  VectorX q = a + t * difference(a, b);
+  for (int i = 0; i < dof(); ++i)
+    if (variables_[i].continuous) q[i] = wrapAngle(q[i]);
+  return q;
+}
+
+double RobotModel::distance(const VectorX& a, const VectorX& b) const { return difference(a, b).norm(); }
+
+}  // namespace regrasp
