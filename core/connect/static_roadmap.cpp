@@ -1,0 +1,254 @@
+#include "regrasp/connect/static_roadmap.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "regrasp/connect/rrt_connect.h"
+
+namespace regrasp {
+
+StaticRoadmap::StaticRoadmap(JointMetric metric) : index_(std::move(metric)) {}
+
+int StaticRoadmap::addNode(const VectorX& q) {
+  const int id = nodeCount();
+  nodes_.push_back(q);
+  adjacency_.emplace_back();
+  index_.add(q, id);
+  return id;
+}
+
+int StaticRoadmap::findEdge(int a, int b) const {
+  for (const auto& [n, e] : adjacency_[a])
+    if (n == b) return e;
+  return -1;
+}
+
+int StaticRoadmap::addEdge(int a, int b) {
+  if (a < 0 || b < 0 || a >= nodeCount() || b >= nodeCount() || a == b)
+    throw std::invalid_argument("StaticRoadmap::addEdge: bad node pair " + std::to_string(a) + "-" + std::to_string(b));
+  if (int e = findEdge(a, b); e >= 0) return e;
+  const int e = edgeCount();
+  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b])});
+  adjacency_[a].emplace_back(b, e);
+  adjacency_[b].emplace_back(a, e);
+  return e;
+}
+
+void StaticRoadmap::updateComponents() const {
+  if (componentEdges_ == edgeCount() && static_cast<int>(parent_.size()) == nodeCount()) return;
+  parent_.resize(nodeCount());
+  std::iota(parent_.begin(), parent_.end(), 0);
+  auto find = [&](int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  };
+  for (const Edge& e : edges_) {
+    const int ra = find(e.a), rb = find(e.b);
+    if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  for (int i = 0; i < nodeCount(); ++i) parent_[i] = find(i);
+  componentEdges_ = edgeCount();
+}
+
+int StaticRoadmap::component(int node) const {
+  updateComponents();
+  return parent_[node];
+}
+
+int StaticRoadmap::componentCount() const {
+  updateComponents();
+  int count = 0;
+  for (int i = 0; i < nodeCount(); ++i) count += parent_[i] == i;
+  return count;
+}
+
+namespace {
+constexpr char kMagic[8] = {'R', 'G', 'S', 'R', 'M', 'A', 'P', '1'};
+
+template <typename T>
+void put(std::ofstream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+bool get(std::ifstream& is, T& v) {
+  return static_cast<bool>(is.read(reinterpret_cast<char*>(&v), sizeof(T)));
+}
+}  // namespace
+
+void StaticRoadmap::save(const std::string& file, std::uint64_t key) const {
+  // Written next to its final name, then renamed: a reader never sees half a file.
+  const std::string tmp = file + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw std::runtime_error("cannot write roadmap cache " + tmp);
+    os.write(kMagic, sizeof(kMagic));
+    put(os, key);
+    const std::int32_t dof = metric().dimension(), n = nodeCount(), m = edgeCount();
+    put(os, dof);
+    put(os, n);
+    put(os, m);
+    for (const VectorX& q : nodes_)
+      for (int i = 0; i < dof; ++i) put(os, q[i]);
+    for (const Edge& e : edges_) {
+      put(os, static_cast<std::int32_t>(e.a));
+      put(os, static_cast<std::int32_t>(e.b));
+    }
+    if (!os) throw std::runtime_error("cannot write roadmap cache " + tmp);
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+std::optional<StaticRoadmap> StaticRoadmap::load(const std::string& file, std::uint64_t key, JointMetric metric) {
+  std::ifstream is(file, std::ios::binary);
+  if (!is) return std::nullopt;
+  char magic[8];
+  std::uint64_t storedKey = 0;
+  std::int32_t dof = 0, n = 0, m = 0;
+  if (!is.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) return std::nullopt;
+  if (!get(is, storedKey) || storedKey != key) return std::nullopt;
+  if (!get(is, dof) || !get(is, n) || !get(is, m)) return std::nullopt;
+  if (dof != metric.dimension() || n < 0 || m < 0) return std::nullopt;
+  StaticRoadmap roadmap(std::move(metric));
+  VectorX q(dof);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < dof; ++i)
+      if (!get(is, q[i])) return std::nullopt;
+    if (!q.allFinite()) return std::nullopt;
+    roadmap.addNode(q);
+  }
+  for (int k = 0; k < m; ++k) {
+    std::int32_t a = 0, b = 0;
+    if (!get(is, a) || !get(is, b) || a < 0 || b < 0 || a >= n || b >= n || a == b) return std::nullopt;
+    roadmap.addEdge(a, b);
+  }
+  roadmap.index_.rebuild();
+  return roadmap;
+}
+
+StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion, const JointMetric& metric,
+                                 const StaticRoadmapOptions& options, std::mt19937_64& rng,
+                                 const StopCondition& stop) {
+  const RobotModel& model = ctx.scene().robot;
+  StaticRoadmap roadmap(metric);
+  const long long maxSamples = static_cast<long long>(options.nodes) * options.maxSamplesPerNode;
+  for (long long tries = 0; roadmap.nodeCount() < options.nodes && tries < maxSamples; ++tries) {
+    if (stop()) return roadmap;
+    const VectorX q = sampleUniform(model, rng);
+    if (ctx.robotValid(q)) roadmap.addNode(q);
+  }
+  SegmentCheck check;
+  check.step = options.step;
+  check.scope = CheckScope::RobotOnly;
+  const ObjectState none = ObjectState::absent();
+  std::unordered_set<long long> tested;  // a rejected pair is not tried again from its other end
+  const long long n = roadmap.nodeCount();
+  for (int i = 0; i < roadmap.nodeCount(); ++i) {
+    for (const auto& [d, j] : roadmap.index().kNearest(roadmap.node(i), options.neighbours + 1)) {
+      if (stop()) return roadmap;
+      if (j == i) continue;
+      const long long pair = std::min(i, j) * n + std::max(i, j);
+      if (!tested.insert(pair).second) continue;
+      if (segmentValid(ctx, motion, roadmap.node(i), roadmap.node(j), none, check)) roadmap.addEdge(i, j);
+    }
+  }
+  return roadmap;
+}
+
+namespace {
+
+/// FNV-1a, 64 bits.
+struct Hasher {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= c[i];
+      h *= 1099511628211ULL;
+    }
+  }
+  template <typename T>
+  void value(const T& v) { bytes(&v, sizeof(T)); }
+  void text(const std::string& s) {
+    value(s.size());
+    bytes(s.data(), s.size());
+  }
+  void pose(const Pose& p) { bytes(p.matrix().data(), sizeof(double) * 16); }
+  void vec(const VectorX& v) {
+    value(static_cast<long long>(v.size()));
+    bytes(v.data(), sizeof(double) * v.size());
+  }
+  void geometry(const Geometry& g) {
+    value(static_cast<int>(g.shape.type));
+    bytes(g.shape.size.data(), sizeof(double) * 3);
+    value(g.shape.radius);
+    value(g.shape.length);
+    pose(g.origin);
+    if (g.shape.mesh) {
+      value(g.shape.mesh->vertices.size());
+      for (const auto& v : g.shape.mesh->vertices) bytes(v.data(), sizeof(float) * 3);
+      value(g.shape.mesh->triangles.size());
+      for (const auto& t : g.shape.mesh->triangles) bytes(t.data(), sizeof(int) * 3);
+    }
+  }
+};
+
+}  // namespace
+
+std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& options, const JointMetric& metric,
+                               std::uint64_t seed) {
+  Hasher h;
+  h.text("regrasp static roadmap v1");
+  const RobotModel& robot = scene.robot;
+  for (const Variable& v : robot.variables()) {
+    h.text(v.name);
+    h.value(v.lower);
+    h.value(v.upper);
+    h.value(v.continuous);
+  }
+  for (const Joint& j : robot.joints()) {
+    h.value(static_cast<int>(j.type));
+    h.value(j.parentLink);
+    h.value(j.childLink);
+    h.pose(j.origin);
+    h.bytes(j.axis.data(), sizeof(double) * 3);
+    h.value(j.mimicJoint);
+    h.value(j.mimicMultiplier);
+    h.value(j.mimicOffset);
+  }
+  for (const Link& l : robot.links()) {
+    h.text(l.name);
+    for (const Geometry& g : l.collision) h.geometry(g);
+  }
+  h.pose(scene.robotBase);
+  for (const auto& [a, b] : scene.disabledPairs) {
+    h.value(a);
+    h.value(b);
+  }
+  for (const Obstacle& o : scene.obstacles) {
+    h.text(o.name);
+    h.pose(o.pose);
+    for (const Geometry& g : o.geometries) h.geometry(g);
+  }
+  h.value(options.nodes);
+  h.value(options.neighbours);
+  h.value(options.step);
+  h.value(options.maxSamplesPerNode);
+  h.vec(metric.weights());
+  h.value(seed);
+  return h.h;
+}
+
+std::string staticRoadmapCachePath(const Scene& scene, std::uint64_t key) {
+  if (scene.path.empty()) return {};
+  const std::filesystem::path p(scene.path);
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(key));
+  return (p.parent_path() / (p.stem().string() + ".roadmap-" + hex + ".bin")).string();
+}
+
+}  // namespace regrasp

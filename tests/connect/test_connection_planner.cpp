@@ -1,0 +1,281 @@
+// The labelled-roadmap connection planner (paper §5.2, Figure 8) on the planar door scene and
+// on the bundled Cage scene.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "connect_fixtures.h"
+#include "regrasp/connect/connection_planner.h"
+#include "regrasp/connect/query_sampler.h"
+#include "regrasp/connect/validity.h"
+
+namespace regrasp {
+namespace {
+
+using testing::PlanarDoor;
+using testing::xy;
+
+struct PlannerDoor : PlanarDoor {
+  void SetUp() override {
+    PlanarDoor::SetUp();
+    planner = std::make_unique<ConnectionPlanner>(*world, scene->planner, 11);
+    planner->buildStaticRoadmap(*ctx, StopCondition());
+  }
+  ConnectionResult plan(const VectorX& a, const VectorX& b, const ObjectState& object, double budget = 30.0,
+                        int iterations = 5000) {
+    ConnectionQuery q;
+    q.from = a;
+    q.to = b;
+    q.object = object;
+    q.budgetSeconds = budget;
+    q.rrtIterations = iterations;
+    return planner->plan(q, *ctx, StopCondition());
+  }
+  ::testing::AssertionResult valid(const ConnectionResult& r, const ObjectState& object) {
+    std::string why;
+    if (pathValid(*ctx, planner->motionMetric(), r.path, object, scene->planner.stepSize, &why))
+      return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << why;
+  }
+  std::unique_ptr<ConnectionPlanner> planner;
+};
+
+TEST_F(PlannerDoor, StaticRoadmapIsValidForTheRobotAlone) {
+  const StaticRoadmap& rm = planner->roadmap();
+  ASSERT_EQ(rm.nodeCount(), scene->planner.staticRoadmapNodes);
+  EXPECT_GT(rm.edgeCount(), rm.nodeCount());
+  EXPECT_EQ(planner->roadmapInfo().nodes, rm.nodeCount());
+  EXPECT_FALSE(planner->roadmapInfo().fromCache);
+  SegmentCheck check;
+  check.step = scene->planner.stepSize;
+  check.scope = CheckScope::RobotOnly;
+  check.checkEnds = true;
+  for (int e = 0; e < rm.edgeCount(); ++e)
+    ASSERT_TRUE(segmentValid(*ctx, planner->motionMetric(), rm.node(rm.edge(e).a), rm.node(rm.edge(e).b),
+                             ObjectState::absent(), check))
+        << "edge " << e;
+  // The closed room's nodes cannot be linked to the rest.
+  int inRoom = -1, outside = -1;
+  for (int i = 0; i < rm.nodeCount(); ++i) {
+    const VectorX& q = rm.node(i);
+    const bool room = q[0] > 7.5 && q[0] < 9.5 && q[1] > 7.5 && q[1] < 9.5;
+    (room ? inRoom : outside) = i;
+  }
+  ASSERT_GE(inRoom, 0);
+  ASSERT_GE(outside, 0);
+  EXPECT_NE(rm.component(inRoom), rm.component(outside));
+}
+
+TEST_F(PlannerDoor, FreeQueryNeedsNoRepair) {
+  const ObjectState box = boxAt(1.0, 1.0);  // out of the way
+  const ConnectionResult r = plan(xy(2, 5), xy(8, 4), box);
+  ASSERT_EQ(r.status, ConnectionStatus::Solved);
+  EXPECT_EQ(r.repairs, 0);
+  EXPECT_FALSE(r.fallback);
+  EXPECT_EQ(r.path.front(), xy(2, 5));
+  EXPECT_EQ(r.path.back(), xy(8, 4));
+  EXPECT_TRUE(valid(r, box));
+  EXPECT_EQ(planner->stats().dynamicUpdates, 0u);
+}
+
+TEST_F(PlannerDoor, RepairsTheStretchTheBoxBlocks) {
+  // The box fills the door but for a channel no roadmap edge fits in: the labelled roadmap
+  // path must cross the door on a blocked edge, which RRT-Connect repairs locally.
+  const ObjectState box = boxAt(5.0, 4.85);
+  const ConnectionResult r = plan(xy(2, 5), xy(8, 5), box);
+  ASSERT_EQ(r.status, ConnectionStatus::Solved);
+  EXPECT_GE(r.repairs, 1);
+  EXPECT_GE(r.blockedEdges, 1);
+  EXPECT_FALSE(r.fallback);
+  EXPECT_TRUE(valid(r, box));
+  EXPECT_EQ(planner->stats().dynamicUpdates, 1u);
+  EXPECT_GE(planner->stats().rrtCalls, 1u);
+  // Labelling is lazy: far fewer edges checked than the roadmap has.
+  EXPECT_LT(r.edgesLabelled, planner->roadmap().edgeCount() / 2);
+}
+
+TEST_F(PlannerDoor, TransferCarriesTheBoxThroughTheDoor) {
+  const ObjectState held = boxHeld();
+  ASSERT_TRUE(ctx->valid(xy(2, 5), held)) << ctx->lastCollision();
+  const ConnectionResult r = plan(xy(2, 5), xy(8, 4), held);
+  ASSERT_EQ(r.status, ConnectionStatus::Solved);
+  EXPECT_TRUE(valid(r, held));
+  for (const VectorX& q : r.path) EXPECT_TRUE(ctx->valid(q, held));
+}
+
+TEST_F(PlannerDoor, ImpossibleQueryFailsClearly) {
+  // The goal is inside the closed room: no roadmap path, the RRT-Connect fallback runs out of
+  // iterations.
+  const ConnectionResult r = plan(xy(2, 5), xy(8.5, 8.5), ObjectState::absent(), 60.0, 500);
+  EXPECT_EQ(r.status, ConnectionStatus::NoPath);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_TRUE(r.path.empty());
+  // With unbounded iterations the budget ends it.
+  const ConnectionResult t = plan(xy(2, 5), xy(8.5, 8.5), ObjectState::absent(), 0.2, 100000000);
+  EXPECT_EQ(t.status, ConnectionStatus::Timeout);
+}
+
+TEST_F(PlannerDoor, RejectsInvalidEnds) {
+  const ObjectState box = boxAt(3.0, 3.0);
+  EXPECT_EQ(plan(xy(3, 3), xy(8, 5), box).status, ConnectionStatus::InvalidStart);   // inside the box
+  EXPECT_EQ(plan(xy(2, 5), xy(5, 2), box).status, ConnectionStatus::InvalidGoal);    // inside the wall
+  EXPECT_THROW(plan(VectorX::Zero(3), xy(8, 5), box), std::invalid_argument);
+}
+
+TEST_F(PlannerDoor, ExternalStopAborts) {
+  ConnectionQuery q;
+  q.from = xy(2, 5);
+  q.to = xy(8.5, 8.5);
+  q.rrtIterations = 100000000;
+  StopCondition stop;
+  stop.terminate();
+  EXPECT_EQ(planner->plan(q, *ctx, stop).status, ConnectionStatus::Aborted);
+}
+
+TEST_F(PlannerDoor, SameSeedSamePaths) {
+  ConnectionPlanner other(*world, scene->planner, 11);
+  other.buildStaticRoadmap(*ctx, StopCondition());
+  const ObjectState box = boxAt(5.0, 4.85);
+  ConnectionQuery q;
+  q.from = xy(2, 5);
+  q.to = xy(8, 5);
+  q.object = box;
+  const ConnectionResult a = planner->plan(q, *ctx, StopCondition());
+  const ConnectionResult b = other.plan(q, *ctx, StopCondition());
+  ASSERT_TRUE(a.solved());
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+}
+
+TEST_F(PlannerDoor, ShortcutKeepsPathsValidAndNoLonger) {
+  const ObjectState box = boxAt(5.0, 4.85);
+  const ConnectionResult r = plan(xy(2, 5), xy(8, 5), box);
+  ASSERT_TRUE(r.solved());
+  std::mt19937_64 rng(3);
+  const auto sv = fullStateValidity(*ctx, box);
+  const auto ev = fullEdgeValidity(*ctx, planner->motionMetric(), box, scene->planner.stepSize);
+  const std::vector<VectorX> s = shortcutPath(scene->robot, r.path, sv, ev, rng, StopCondition());
+  EXPECT_LE(pathLength(scene->robot, s), pathLength(scene->robot, r.path) + 1e-12);
+  EXPECT_EQ(s.front(), r.path.front());
+  EXPECT_EQ(s.back(), r.path.back());
+  std::string why;
+  EXPECT_TRUE(pathValid(*ctx, planner->motionMetric(), s, box, scene->planner.stepSize, &why)) << why;
+}
+
+TEST_F(PlannerDoor, ShortcutStraightensAFreeDetour) {
+  std::vector<VectorX> detour{xy(1, 1), xy(1, 4), xy(4, 4), xy(4, 1)};
+  std::mt19937_64 rng(1);
+  const auto sv = fullStateValidity(*ctx, ObjectState::absent());
+  const auto ev = fullEdgeValidity(*ctx, planner->motionMetric(), ObjectState::absent(), 0.02);
+  ShortcutOptions options;
+  options.attempts = 200;
+  const auto s = shortcutPath(scene->robot, detour, sv, ev, rng, StopCondition(), options);
+  EXPECT_LT(pathLength(scene->robot, s), 0.5 * pathLength(scene->robot, detour));
+}
+
+TEST_F(PlannerDoor, CacheRoundTripAndKey) {
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("regrasp-roadmap-test-" + std::to_string(::getpid()) + ".bin")).string();
+  std::filesystem::remove(file);
+  ConnectionPlanner a(*world, scene->planner, 11);
+  a.setCacheFile(file);
+  a.buildStaticRoadmap(*ctx, StopCondition());
+  EXPECT_FALSE(a.roadmapInfo().fromCache);
+  ASSERT_TRUE(std::filesystem::exists(file)) << a.roadmapInfo().cacheError;
+  ConnectionPlanner b(*world, scene->planner, 11);
+  b.setCacheFile(file);
+  b.buildStaticRoadmap(*ctx, StopCondition());
+  EXPECT_TRUE(b.roadmapInfo().fromCache);
+  EXPECT_EQ(b.roadmapInfo().checks, 0u);
+  ASSERT_EQ(a.roadmap().nodeCount(), b.roadmap().nodeCount());
+  ASSERT_EQ(a.roadmap().edgeCount(), b.roadmap().edgeCount());
+  for (int i = 0; i < a.roadmap().nodeCount(); ++i) EXPECT_EQ(a.roadmap().node(i), b.roadmap().node(i));
+  for (int e = 0; e < a.roadmap().edgeCount(); ++e) {
+    EXPECT_EQ(a.roadmap().edge(e).a, b.roadmap().edge(e).a);
+    EXPECT_EQ(a.roadmap().edge(e).b, b.roadmap().edge(e).b);
+  }
+  // A different parameter or seed is a different key: the stale file is not used.
+  PlannerSettings changed = scene->planner;
+  changed.staticRoadmapNeighbors += 1;
+  ConnectionPlanner c(*world, changed, 11);
+  c.setCacheFile(file);
+  c.buildStaticRoadmap(*ctx, StopCondition());
+  EXPECT_FALSE(c.roadmapInfo().fromCache);
+  ConnectionPlanner d(*world, scene->planner, 12);
+  const JointMetric m = a.roadmap().metric();
+  StaticRoadmapOptions o;
+  o.nodes = scene->planner.staticRoadmapNodes;
+  o.neighbours = scene->planner.staticRoadmapNeighbors;
+  o.step = scene->planner.stepSize;
+  EXPECT_NE(staticRoadmapKey(*scene, o, m, 11), staticRoadmapKey(*scene, o, m, 12));
+  std::filesystem::remove(file);
+}
+
+TEST(CacheFile, CorruptOrForeignFilesAreIgnored) {
+  const auto scene = loadScene(testing::connectData("planar_door.yaml"));
+  const JointMetric metric(scene->robot);
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("regrasp-roadmap-bad-" + std::to_string(::getpid()) + ".bin")).string();
+  {
+    std::FILE* f = std::fopen(file.c_str(), "wb");
+    std::fputs("not a roadmap", f);
+    std::fclose(f);
+  }
+  EXPECT_FALSE(StaticRoadmap::load(file, 1, metric).has_value());
+  StaticRoadmap rm(metric);
+  rm.addNode(xy(1, 1));
+  rm.addNode(xy(2, 2));
+  rm.addEdge(0, 1);
+  rm.save(file, 77);
+  EXPECT_FALSE(StaticRoadmap::load(file, 78, metric).has_value());
+  auto back = StaticRoadmap::load(file, 77, metric);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->edgeCount(), 1);
+  EXPECT_EQ(back->componentCount(), 1);
+  std::filesystem::remove(file);
+}
+
+// ---- Cage: real transit and transfer queries between CG∩CP configurations ----
+
+struct Cage : ::testing::Test {
+  void SetUp() override {
+    const std::string path = testing::cageScene();
+    if (path.empty()) GTEST_SKIP() << "scenes/cage/scene.yaml is not in the tree yet";
+    scene = loadScene(path);
+    world = std::make_unique<CollisionWorld>(scene);
+    ctx = std::make_unique<CollisionContext>(*world);
+    planner = std::make_unique<ConnectionPlanner>(*world, scene->planner, 5);
+    planner->buildStaticRoadmap(*ctx, StopCondition());
+  }
+  void solveBatch(DrawnQuery::Kind kind) {
+    ConnectionQuerySampler sampler(*world, scene->planner, kind == DrawnQuery::Kind::Transit ? 21 : 22);
+    int drawn = 0, solved = 0;
+    for (int i = 0; i < 6; ++i) {
+      auto d = kind == DrawnQuery::Kind::Transit ? sampler.transit(*ctx) : sampler.transfer(*ctx);
+      if (!d) continue;
+      ++drawn;
+      d->query.budgetSeconds = 60.0;
+      const ConnectionResult r = planner->plan(d->query, *ctx, StopCondition());
+      if (!r.solved()) continue;
+      ++solved;
+      std::string why;
+      EXPECT_TRUE(pathValid(*ctx, planner->motionMetric(), r.path, d->query.object, scene->planner.stepSize, &why))
+          << why;
+      EXPECT_EQ(r.path.front(), d->query.from);
+      EXPECT_EQ(r.path.back(), d->query.to);
+    }
+    ASSERT_GE(drawn, 4) << "could not draw CG∩CP query ends";
+    EXPECT_EQ(solved, drawn);
+  }
+  std::shared_ptr<const Scene> scene;
+  std::unique_ptr<CollisionWorld> world;
+  std::unique_ptr<CollisionContext> ctx;
+  std::unique_ptr<ConnectionPlanner> planner;
+};
+
+TEST_F(Cage, TransitQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::Transit); }
+TEST_F(Cage, TransferQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::Transfer); }
+
+}  // namespace
+}  // namespace regrasp
