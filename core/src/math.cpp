@@ -28,6 +28,7 @@ Vec3 rpyFromRotation(const Mat3& r) {
 }
 
 double wrapAngle(double a) {
+  if (a >= -kPi && a < kPi) return a;  // exact for values already in range
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;

@@ -1,0 +1,176 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "regrasp/kinematics.h"
+#include "test_support.h"
+
+using namespace regrasp;
+using namespace regrasp::test;
+
+namespace {
+
+RobotModel arm() { return RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_arm.urdf"), {}); }
+
+// The published UR5 forward kinematics: standard Denavit-Hartenberg parameters.
+Pose ur5DhForward(const VectorX& q) {
+  const double d[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823};
+  const double a[6] = {0, -0.425, -0.39225, 0, 0, 0};
+  const double alpha[6] = {kPi / 2, 0, 0, kPi / 2, -kPi / 2, 0};
+  Pose t = Pose::Identity();
+  for (int i = 0; i < 6; ++i) {
+    Pose A = Pose::Identity();
+    A.linear() = Eigen::AngleAxisd(q[i], Vec3::UnitZ()).toRotationMatrix();
+    Pose B = Pose::Identity();
+    B.translation() = Vec3(a[i], 0, d[i]);
+    B.linear() = Eigen::AngleAxisd(alpha[i], Vec3::UnitX()).toRotationMatrix();
+    t = t * A * B;
+  }
+  return t;
+}
+
+VectorX randomConfig(const RobotModel& m, std::mt19937_64& rng) {
+  VectorX q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    std::uniform_real_distribution<double> u(m.variables()[i].lower, m.variables()[i].upper);
+    q[i] = u(rng);
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST(Kinematics, ForwardMatchesPublishedUr5) {
+  RobotModel m = arm();
+  KinematicsData d(m);
+  const int tool0 = m.linkIndex("tool0");
+  std::mt19937_64 rng(11);
+  std::vector<VectorX> qs;
+  qs.push_back(VectorX::Zero(6));
+  VectorX home(6);
+  home << 0, -kPi / 2, 0, -kPi / 2, 0, 0;
+  qs.push_back(home);
+  for (int i = 0; i < 20; ++i) qs.push_back(randomConfig(m, rng));
+  for (const auto& q : qs) {
+    forwardKinematics(m, Pose::Identity(), q, d);
+    const Pose dh = ur5DhForward(q);
+    EXPECT_LT((d.linkPoses[tool0].matrix() - dh.matrix()).cwiseAbs().maxCoeff(), 1e-9) << q.transpose();
+  }
+}
+
+TEST(Kinematics, JacobianMatchesFiniteDifferences) {
+  RobotModel m = arm();
+  KinematicsData d(m), d2(m);
+  const int tcp = m.linkIndex("tcp");
+  std::mt19937_64 rng(12);
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorX q = randomConfig(m, rng);
+    forwardKinematics(m, Pose::Identity(), q, d);
+    const auto J = linkJacobian(m, d, tcp);
+    const double h = 1e-6;
+    for (int v = 0; v < m.dof(); ++v) {
+      VectorX qp = q, qm = q;
+      qp[v] += h;
+      qm[v] -= h;
+      forwardKinematics(m, Pose::Identity(), qp, d2);
+      const Pose tp = d2.linkPoses[tcp];
+      forwardKinematics(m, Pose::Identity(), qm, d2);
+      const Pose tm = d2.linkPoses[tcp];
+      const Eigen::Matrix<double, 6, 1> fd = poseError(tm, tp) / (2 * h);
+      const Eigen::Matrix<double, 6, 1> col = J.col(v);
+      EXPECT_LT((fd - col).norm(), 1e-6) << "variable " << v;
+    }
+  }
+}
+
+TEST(Kinematics, PlanarBaseJacobianMatchesFiniteDifferences) {
+  RobotModel m = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
+  KinematicsData d(m), d2(m);
+  const int tcp = m.linkIndex("tcp");
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 10; ++trial) {
+    VectorX q = randomConfig(m, rng);
+    forwardKinematics(m, Pose::Identity(), q, d);
+    const auto J = linkJacobian(m, d, tcp);
+    for (int v = 0; v < m.dof(); ++v) {
+      VectorX qp = q, qm = q;
+      qp[v] += 1e-6;
+      qm[v] -= 1e-6;
+      forwardKinematics(m, Pose::Identity(), qp, d2);
+      const Pose tp = d2.linkPoses[tcp];
+      forwardKinematics(m, Pose::Identity(), qm, d2);
+      const Eigen::Matrix<double, 6, 1> fd = poseError(d2.linkPoses[tcp], tp) / 2e-6;
+      const Eigen::Matrix<double, 6, 1> col = J.col(v);
+      EXPECT_LT((fd - col).norm(), 1e-6) << "variable " << v;
+    }
+  }
+}
+
+TEST(Kinematics, InverseRoundTripFromRandomReachablePoses) {
+  RobotModel m = arm();
+  KinematicsData d(m);
+  const int tcp = m.linkIndex("tcp");
+  std::mt19937_64 rng(14);
+  int solved = 0;
+  double worst = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const VectorX truth = randomConfig(m, rng);
+    forwardKinematics(m, Pose::Identity(), truth, d);
+    IkRequest r;
+    r.link = tcp;
+    r.target = d.linkPoses[tcp];
+    r.tolerance = 1e-9;
+    r.restarts = 60;  // stretched-arm poses (elbow near 0) are near-singular and need more
+    const IkResult res = solveIk(m, Pose::Identity(), r, randomConfig(m, rng), d, rng);
+    if (!res.ok()) continue;
+    ++solved;
+    forwardKinematics(m, Pose::Identity(), res.solutions[0], d);
+    const double residual = poseError(d.linkPoses[tcp], r.target).norm();
+    worst = std::max(worst, residual);
+    EXPECT_TRUE(m.withinBounds(res.solutions[0]));
+  }
+  std::printf("[ IK ] %d / %d random reachable poses solved (%.1f %%), worst residual %.2e\n", solved, n,
+              100.0 * solved / n, worst);
+  EXPECT_GE(solved, 995);
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Kinematics, InverseFindsSeveralBranches) {
+  RobotModel m = arm();
+  KinematicsData d(m);
+  const int tcp = m.linkIndex("tcp");
+  std::mt19937_64 rng(15);
+  VectorX q(6);
+  q << 0.3, -1.2, 1.4, -1.8, -1.5, 0.4;
+  forwardKinematics(m, Pose::Identity(), q, d);
+  IkRequest r;
+  r.link = tcp;
+  r.target = d.linkPoses[tcp];
+  r.maxSolutions = 8;
+  r.restarts = 200;
+  const IkResult res = solveIk(m, Pose::Identity(), r, q, d, rng);
+  EXPECT_GE(res.solutions.size(), 4u);  // a UR5 pose away from singularities has up to 8
+  for (std::size_t i = 0; i < res.solutions.size(); ++i)
+    for (std::size_t j = i + 1; j < res.solutions.size(); ++j)
+      EXPECT_GT(m.distance(res.solutions[i], res.solutions[j]), r.distinctThreshold);
+}
+
+TEST(Kinematics, InverseOnASubsetKeepsTheOthersFixed) {
+  RobotModel m = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
+  KinematicsData d(m);
+  const int tcp = m.linkIndex("tcp");
+  std::mt19937_64 rng(16);
+  VectorX q(9);
+  q << 0.5, -0.3, 0.7, 0.2, -1.0, 1.2, -1.5, -1.4, 0.3;
+  forwardKinematics(m, Pose::Identity(), q, d);
+  IkRequest r;
+  r.link = tcp;
+  r.target = d.linkPoses[tcp];
+  r.variables = {3, 4, 5, 6, 7, 8};
+  VectorX seed = q;
+  for (int v : r.variables) seed[v] += 0.3;
+  const IkResult res = solveIk(m, Pose::Identity(), r, seed, d, rng);
+  ASSERT_TRUE(res.ok());
+  EXPECT_EQ(res.solutions[0].head<3>(), q.head<3>());
+}
