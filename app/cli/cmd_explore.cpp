@@ -48,6 +48,12 @@ nlohmann::json exploreJson(const Scene& s, const PlannerSettings& settings, Cgcp
                   {"ik_solutions", sc.ikSolutions},
                   {"colliding", sc.colliding},
                   {"accepted", sc.accepted}};
+  nlohmann::json outcomes = nlohmann::json::object();
+  for (std::size_t k = 0; k < Type1LocalPlanner::kOutcomes; ++k) {
+    const auto o = static_cast<Type1Outcome>(k);
+    outcomes[toString(o)] = prm.localPlanner().outcomeCount(o);
+  }
+  j["type1_outcomes"] = outcomes;
   nlohmann::json list = nlohmann::json::array();
   for (const CgcpComponent& c : comps) {
     nlohmann::json pairs = nlohmann::json::array();

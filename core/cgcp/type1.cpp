@@ -103,8 +103,8 @@ Type1Outcome Type1LocalPlanner::trace(const CgcpConfig& a, const CgcpConfig& b, 
   if (a.grasp != b.grasp || a.placement != b.placement) return Type1Outcome::WrongPair;
   const double objectMove =
       poseDisplacement(cgcpObjectPose(s, a), cgcpObjectPose(s, b), s.object.radius());
-  const double reach = std::max(metric_.displacementBound(a.q, b.q, true), objectMove);
-  const int n = std::max(1, static_cast<int>(std::ceil(reach / settings_.stepSize)));
+  const double span = std::max(metric_.displacementBound(a.q, b.q, true), objectMove);
+  const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.stepSize)));
   states.push_back(a);
   for (int k = 1; k <= n; ++k) {
     const Type1Outcome o = advance(a, b, double(k - 1) / n, double(k) / n, 0, states);
@@ -134,6 +134,7 @@ bool Type1LocalPlanner::connect(const CgcpConfig& a, const CgcpConfig& b, Collis
       }
     }
   }
+  ++outcomes_[static_cast<std::size_t>(lastOutcome_)];
   if (lastOutcome_ != Type1Outcome::Connected) {
     if (path) path->clear();
     return false;

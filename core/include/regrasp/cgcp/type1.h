@@ -1,6 +1,7 @@
 #pragma once
 // The Type1 local planner inside CG∩CP (paper §4.1, §5.1): a motion of the closed chain along
 // which grasp and placement change together while the loop stays closed.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,9 @@ public:
 
   std::uint64_t pathsTested() const { return pathsTested_; }
   Type1Outcome lastOutcome() const { return lastOutcome_; }
+  /// How many tested paths ended with each outcome.
+  std::uint64_t outcomeCount(Type1Outcome o) const { return outcomes_[static_cast<std::size_t>(o)]; }
+  static constexpr std::size_t kOutcomes = 6;
   const MotionMetric& metric() const { return metric_; }
 
   static constexpr int kMaxRefinement = 5;       // halvings of one step
@@ -62,6 +66,7 @@ private:
   KinematicsData kin_;
   std::vector<bool> passive_;  // per variable
   std::uint64_t pathsTested_ = 0;
+  std::array<std::uint64_t, kOutcomes> outcomes_{};
   Type1Outcome lastOutcome_ = Type1Outcome::Connected;
 };
 
