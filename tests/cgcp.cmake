@@ -2,4 +2,6 @@
 regrasp_test(test_cgcp
   cgcp/test_sampler.cpp
   cgcp/test_type1.cpp
+  cgcp/test_visibility_prm.cpp
+  cgcp/test_cli_explore.cpp
 )
