@@ -39,7 +39,10 @@ struct UsageError : std::runtime_error {
 
 /// Sub-commands. Each parses its own options from the raw argument list.
 int cmdInfo(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int cmdValidate(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int cmdExplore(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 
 /// Entry point: dispatches argv[1]; never throws (bad input becomes exit 2 with one
 /// `error: ...` line on err).

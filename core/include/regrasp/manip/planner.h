@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "regrasp/cgcp/closed_chain.h"
+#include "regrasp/manip/manipulation_graph.h"
 #include "regrasp/manip/manipulation_path.h"
 #include "regrasp/stop.h"
 
 namespace regrasp {
 
 enum class Adjacency { Type1, Type2 };
-enum class EdgeType { Type1, Type2a, Type2b };
 
 /// What one EXPAND_MANIP_GRAPH iteration did (for the studio's event log and stepping).
 struct ExpansionEvent {

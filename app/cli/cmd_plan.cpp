@@ -1,0 +1,91 @@
+// regrasp plan SCENE: build the manipulation graph and solve the scene's query.
+// regrasp validate SCENE FILE.json: re-check a result with the independent PathValidator.
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <ostream>
+
+#include "cli.h"
+#include "planner_options.h"
+#include "regrasp/manip/path_validator.h"
+#include "regrasp/manip/planner.h"
+
+namespace regrasp::cli {
+
+namespace {
+
+// One updating terminal line: iterations, nodes, components, elapsed.
+class ProgressLine : public PlannerObserver {
+public:
+  explicit ProgressLine(std::ostream& out) : out_(out) {}
+  void onExpansion(const ExpansionEvent& e) override {
+    if (e.elapsed - last_ < 0.1) return;
+    last_ = e.elapsed;
+    out_ << "\r  [" << stage_ << "] iteration " << e.iteration << "  nodes " << e.nodesAfter << "  components "
+         << e.componentsAfter << "  " << std::fixed << std::setprecision(1) << e.elapsed << " s   " << std::flush;
+    drawn_ = true;
+  }
+  void onStage(const std::string& stage) override { stage_ = stage; }
+  void finish() {
+    if (drawn_) out_ << "\r" << std::string(78, ' ') << "\r" << std::flush;
+  }
+
+private:
+  std::ostream& out_;
+  std::string stage_ = "start";
+  double last_ = -1.0;
+  bool drawn_ = false;
+};
+
+}  // namespace
+
+int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> valued = plannerFlags();
+  valued.push_back("out");
+  Args args(argv, valued, {"quiet"});
+  if (args.positional().size() != 1) throw UsageError("expected one scene file");
+  auto scene = loadScene(args.positional()[0]);
+  PlannerSettings settings = scene->planner;
+  applyPlannerFlags(args, settings);
+  for (const auto& w : scene->warnings) err << "warning: " << w << "\n";
+
+  ManipulationPlanner planner(scene, settings);
+  ProgressLine progress(out);
+  if (isTerminal(out) && !args.has("quiet")) planner.setObserver(&progress);
+  const PlanResult result = planner.solve(StopCondition());
+  progress.finish();
+
+  const auto& st = result.stats;
+  out << (result.solved ? "solved" : "NOT SOLVED (" + result.status + ")") << " in " << std::fixed << std::setprecision(2)
+      << st.value("total_time_s", 0.0) << " s: " << st.value("segments", 0) << " segments, " << st.value("regrasps", 0)
+      << " re-grasps, path length " << std::setprecision(2) << st.value("path_length", 0.0) << "\n";
+  out << "  graph " << st.value("manipulation_nodes", 0) << " nodes, " << st.value("manipulation_paths", 0) << " edges, "
+      << st.value("components", 0) << " components after " << st.value("iterations", 0) << " iterations; "
+      << st.value("collision_checks", 0) << " collision checks, " << st.value("local_cgcp_paths", 0) << " CG∩CP paths, "
+      << st.value("transit_transfer_paths", 0) << " transit/transfer paths, " << st.value("dynamic_updates", 0)
+      << " dynamic updates (seed " << settings.seed << ", alpha " << settings.alpha << ")\n";
+  if (!result.solved) out << "  reason: " << result.reason << "\n";
+  if (auto file = args.get("out")) {
+    writeFileAtomically(*file, toJson(*scene, result).dump(1) + "\n");
+    out << "  result written to " << *file << "\n";
+  }
+  return result.solved ? kOk : kFailed;
+}
+
+int cmdValidate(const std::vector<std::string>& argv, std::ostream& out, std::ostream&) {
+  Args args(argv, {});
+  if (args.positional().size() != 2) throw UsageError("expected a scene file and a result file");
+  auto scene = loadScene(args.positional()[0]);
+  const PlanResult result = readPlanResult(*scene, args.positional()[1]);
+  PathValidator validator(scene);
+  const ValidationReport report = validator.validate(result);
+  if (report.valid) {
+    out << "valid: " << result.path.segments.size() << " segments, " << report.statesChecked
+        << " states checked at " << report.resolution << " m\n";
+    return kOk;
+  }
+  out << "invalid: " << report.first.describe() << "\n";
+  return kFailed;
+}
+
+}  // namespace regrasp::cli

@@ -1,0 +1,721 @@
+#include "regrasp/manip/planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "regrasp/cgcp/sampler.h"
+#include "regrasp/cgcp/type1.h"
+#include "regrasp/connect/connection_planner.h"
+#include "regrasp/connect/shortcut.h"
+#include "regrasp/manip/path_validator.h"
+
+namespace regrasp {
+
+const char* toString(PlannerStatus s) {
+  switch (s) {
+    case PlannerStatus::Solved: return "solved";
+    case PlannerStatus::Timeout: return "timeout";
+    case PlannerStatus::Aborted: return "aborted";
+    case PlannerStatus::InvalidStart: return "invalid_start";
+    case PlannerStatus::InvalidGoal: return "invalid_goal";
+    case PlannerStatus::NotConnected: return "not_connected";
+    case PlannerStatus::TransformFailed: return "transform_failed";
+    case PlannerStatus::Exhausted: return "exhausted";
+  }
+  return "?";
+}
+
+namespace {
+
+// Tuning constants of the manipulation planner (documented in docs/architecture.md).
+constexpr int kNewConfigDraws = 50;        // NEW_CONFIG draws before an expansion gives up
+constexpr int kType1PerComponent = 20;     // nearest same-(i,j) nodes tried per component
+constexpr int kType2PerComponent = 4;      // nearest nodes tried per component for Type2
+constexpr int kMidBranches = 2;            // IK branches of an intermediate node tried
+constexpr int kAnchorDraws = 12;           // grasp (or placement) draws per query state
+constexpr int kAnchorsPerState = 4;        // anchors kept per query state
+constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
+constexpr double kQueryBudget = 1.0;       // s per transit / transfer planning query
+constexpr int kTraceSamples = 24;          // points per drawn edge
+
+bool sameClass(const CgcpConfig& a, const CgcpConfig& b) { return a.grasp == b.grasp && a.placement == b.placement; }
+
+}  // namespace
+
+struct ManipulationPlanner::Impl {
+  std::shared_ptr<const Scene> scene;
+  PlannerSettings settings;
+  CollisionWorld world;
+  CollisionContext ctx;
+  ClosedChainSampler sampler;
+  Type1LocalPlanner type1;
+  ConnectionPlanner connection;
+  MotionMetric metric;
+  std::mt19937_64 rng;
+  ManipulationGraph graph;
+  PlannerObserver* observer = nullptr;
+  StopCondition stop;  // of the running call (expand uses the last one given)
+  Stopwatch clock;
+  double cgcpTime = 0, connectionTime = 0;
+  std::uint64_t transitTransferPaths = 0;
+  int iterations = 0, consecutiveFailures = 0;
+  bool roadmapReady = false, anchorsReady = false;
+  std::vector<int> startAnchors, goalAnchors;
+  std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
+  std::string problem;                 // why start or goal is unusable, when it is
+
+  Impl(std::shared_ptr<const Scene> s, const PlannerSettings& p)
+      : scene(std::move(s)), settings(p), world(scene), ctx(world), sampler(world, p), type1(world, p),
+        connection(world, p, p.seed ^ 0x9e3779b97f4a7c15ULL), metric(*scene), rng(p.seed) {}
+
+  void stage(const std::string& name) {
+    if (observer) observer->onStage(name);
+  }
+
+  // ---- Object states of the two leaves through a CG∩CP configuration -------------------
+  ObjectState held(int grasp, const VectorX& params) const {
+    return ObjectState::grasped(scene->grasps[grasp].eeInObject(params).inverse());
+  }
+  ObjectState resting(int placement, const VectorX& params) const {
+    return ObjectState::placed(scene->placements[placement].objectPose(params));
+  }
+
+  // ---- Transit and transfer motions -----------------------------------------------------
+  // The configuration `approach` metres back along the tool's -z from q, by IK continued from q.
+  std::optional<VectorX> retreat(const VectorX& q, double approach) {
+    KinematicsData& kin = ctx.kinematics();
+    forwardKinematics(scene->robot, scene->robotBase, q, kin);
+    IkRequest r;
+    r.link = scene->endEffector;
+    r.tip = scene->tool;
+    Pose back = Pose::Identity();
+    back.translation().z() = -approach;
+    r.target = kin.linkPoses[scene->endEffector] * scene->tool * back;
+    r.variables = scene->passiveVariables;
+    r.tolerance = 1e-7;
+    VectorX out = q;
+    if (!solveIkLocal(scene->robot, scene->robotBase, r, out, kin)) return std::nullopt;
+    if (scene->robot.distance(q, out) > 4 * settings.maxJointStep) return std::nullopt;
+    return out;
+  }
+
+  bool straight(const VectorX& a, const VectorX& b, const ObjectState& object) {
+    SegmentCheck check;
+    check.step = settings.stepSize;
+    return segmentValid(ctx, metric, a, b, object, check);
+  }
+
+  // A motion a -> b with the object fixed by `object`; straight line first, then the
+  // connection planner (static roadmap + RRT repair) unless `local`.
+  std::optional<std::vector<VectorX>> motion(const VectorX& a, const VectorX& b, const ObjectState& object, bool local) {
+    if (straight(a, b, object)) return std::vector<VectorX>{a, b};
+    if (local || stop()) return std::nullopt;
+    ensureRoadmap();
+    const Stopwatch sw;
+    ConnectionQuery q;
+    q.from = a;
+    q.to = b;
+    q.object = object;
+    q.budgetSeconds = kQueryBudget;
+    ++transitTransferPaths;
+    ConnectionResult r = connection.plan(q, ctx, stop);
+    connectionTime += sw.seconds();
+    if (!r.solved()) return std::nullopt;
+    return r.path;
+  }
+
+  // Transit at placement p from a to b; `graspA` / `graspB` are the grasps released at a and
+  // taken at b (-1: none), whose approach distances add pre-grasp waypoints.
+  std::optional<Segment> transit(const VectorX& a, int graspA, const VectorX& b, int graspB, int placement,
+                                 const VectorX& params, bool local) {
+    const ObjectState object = resting(placement, params);
+    Segment seg;
+    seg.kind = Segment::Kind::Transit;
+    seg.domain = placement;
+    seg.params = params;
+    VectorX from = a, to = b;
+    std::vector<VectorX> head{a}, tail{b};
+    if (graspA >= 0 && scene->grasps[graspA].approach > 0) {
+      auto r = retreat(a, scene->grasps[graspA].approach);
+      if (r && straight(a, *r, object) && ctx.valid(*r, object)) {
+        head.push_back(*r);
+        from = *r;
+      }
+    }
+    if (graspB >= 0 && scene->grasps[graspB].approach > 0) {
+      auto r = retreat(b, scene->grasps[graspB].approach);
+      if (r && straight(*r, b, object) && ctx.valid(*r, object)) {
+        tail.insert(tail.begin(), *r);
+        to = *r;
+      }
+    }
+    auto middle = motion(from, to, object, local);
+    if (!middle) return std::nullopt;
+    seg.waypoints = head;
+    seg.waypoints.insert(seg.waypoints.end(), middle->begin() + 1, middle->end() - 1);
+    seg.waypoints.insert(seg.waypoints.end(), tail.begin(), tail.end());
+    return seg;
+  }
+
+  std::optional<Segment> transfer(const VectorX& a, const VectorX& b, int grasp, const VectorX& params, bool local) {
+    auto path = motion(a, b, held(grasp, params), local);
+    if (!path) return std::nullopt;
+    Segment seg;
+    seg.kind = Segment::Kind::Transfer;
+    seg.domain = grasp;
+    seg.params = params;
+    seg.waypoints = std::move(*path);
+    return seg;
+  }
+
+  void ensureRoadmap() {
+    if (roadmapReady) return;
+    stage("static roadmap");
+    const Stopwatch sw;
+    connection.buildStaticRoadmap(ctx, stop);
+    connectionTime += sw.seconds();
+    roadmapReady = !stop();
+  }
+
+  // ---- Type2 adjacency (§4.1): through (g1, p2) or (g2, p1) -----------------------------
+  std::vector<CgcpConfig> intermediates(int grasp, const VectorX& qg, int placement, const VectorX& qp, const VectorX& near) {
+    const Stopwatch sw;
+    std::vector<CgcpConfig> mids = sampler.close(grasp, qg, placement, qp, ctx, rng);
+    cgcpTime += sw.seconds();
+    std::sort(mids.begin(), mids.end(), [&](const CgcpConfig& x, const CgcpConfig& y) {
+      return scene->robot.distance(x.q, near) < scene->robot.distance(y.q, near);
+    });
+    if (mids.size() > static_cast<std::size_t>(kMidBranches)) mids.resize(kMidBranches);
+    return mids;
+  }
+
+  std::optional<MgEdge> type2(const CgcpConfig& a, const CgcpConfig& b) {
+    for (EdgeType t : {EdgeType::Type2a, EdgeType::Type2b}) {
+      const bool twoA = t == EdgeType::Type2a;
+      const CgcpConfig& g = twoA ? a : b;  // whose grasp the intermediate node keeps
+      const CgcpConfig& p = twoA ? b : a;  // whose placement
+      for (const CgcpConfig& mid : intermediates(g.grasp, g.qGrasp, p.placement, p.qPlace, a.q)) {
+        if (stop()) return std::nullopt;
+        std::optional<Segment> first, second;
+        if (twoA) {
+          first = transfer(a.q, mid.q, a.grasp, a.qGrasp, false);
+          if (first) second = transit(mid.q, a.grasp, b.q, b.grasp, b.placement, b.qPlace, false);
+        } else {
+          first = transit(a.q, a.grasp, mid.q, b.grasp, a.placement, a.qPlace, false);
+          if (first) second = transfer(mid.q, b.q, b.grasp, b.qGrasp, false);
+        }
+        if (!first || !second) continue;
+        MgEdge e;
+        e.type = t;
+        e.mid = mid;
+        e.segments = {std::move(*first), std::move(*second)};
+        for (const auto& s : e.segments) e.cost += pathLength(scene->robot, s.waypoints);
+        traceSegments(e);
+        return e;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // ---- Display traces ---------------------------------------------------------------------
+  void traceSegments(MgEdge& e) {
+    KinematicsData& kin = ctx.kinematics();
+    for (const Segment& s : e.segments) {
+      for (std::size_t i = 0; i + 1 < s.waypoints.size() || i == 0; ++i) {
+        const VectorX& q0 = s.waypoints[i];
+        const VectorX& q1 = s.waypoints[std::min(i + 1, s.waypoints.size() - 1)];
+        const int n = i + 1 < s.waypoints.size() ? 6 : 1;
+        for (int k = 0; k < n; ++k) {
+          const VectorX q = scene->robot.interpolate(q0, q1, static_cast<double>(k) / n);
+          forwardKinematics(scene->robot, scene->robotBase, q, kin);
+          const Pose tool = kin.linkPoses[scene->endEffector] * scene->tool;
+          e.toolTrace.push_back(tool.translation());
+          e.objectTrace.push_back(s.kind == Segment::Kind::Transit
+                                      ? scene->placements[s.domain].objectPose(s.params).translation()
+                                      : Pose(tool * scene->grasps[s.domain].eeInObject(s.params).inverse()).translation());
+        }
+        if (s.waypoints.size() == 1) break;
+      }
+    }
+  }
+
+  void traceType1(MgEdge& e, const std::vector<CgcpConfig>& states) {
+    const std::size_t n = states.size();
+    const std::size_t stride = std::max<std::size_t>(1, n / kTraceSamples);
+    for (std::size_t i = 0; i < n; i += stride) {
+      e.objectTrace.push_back(cgcpObjectPose(*scene, states[i]).translation());
+      e.toolTrace.push_back(cgcpToolTarget(*scene, states[i]).translation());
+    }
+    e.objectTrace.push_back(cgcpObjectPose(*scene, states.back()).translation());
+    e.toolTrace.push_back(cgcpToolTarget(*scene, states.back()).translation());
+  }
+
+  // ---- TEST_CONNECTIONS (§5.3.3) ----------------------------------------------------------
+  // Links of q (not yet a node) to each component, at most one per component.
+  std::vector<MgEdge> testConnections(const CgcpConfig& q, Adjacency type) {
+    std::vector<MgEdge> links;
+    const auto members = graph.componentMembers();
+    for (std::size_t rep = 0; rep < members.size(); ++rep) {
+      if (members[rep].empty() || stop()) continue;
+      std::vector<int> nodes;
+      for (int n : members[rep])
+        if (type == Adjacency::Type2 || sameClass(graph.nodes()[n].config, q)) nodes.push_back(n);
+      std::sort(nodes.begin(), nodes.end(), [&](int x, int y) {
+        return scene->robot.distance(graph.nodes()[x].config.q, q.q) < scene->robot.distance(graph.nodes()[y].config.q, q.q);
+      });
+      const int cap = type == Adjacency::Type1 ? kType1PerComponent : kType2PerComponent;
+      for (int k = 0; k < static_cast<int>(nodes.size()) && k < cap && !stop(); ++k) {
+        const CgcpConfig& target = graph.nodes()[nodes[k]].config;
+        std::optional<MgEdge> e;
+        if (type == Adjacency::Type1) {
+          const Stopwatch sw;
+          std::vector<CgcpConfig> states;
+          const bool ok = type1.connect(q, target, ctx, &states);
+          cgcpTime += sw.seconds();
+          if (ok) {
+            e = MgEdge{};
+            e->type = EdgeType::Type1;
+            for (std::size_t i = 1; i < states.size(); ++i) e->cost += scene->robot.distance(states[i - 1].q, states[i].q);
+            traceType1(*e, states);
+          }
+        } else {
+          e = type2(q, target);
+        }
+        if (e) {
+          e->b = nodes[k];
+          links.push_back(std::move(*e));
+          break;  // "stops checking the component as soon as a valid connection is found"
+        }
+      }
+    }
+    return links;
+  }
+
+  int addNode(const CgcpConfig& q, MgNode::Role role, std::vector<MgEdge>& links) {
+    MgNode n;
+    n.config = q;
+    n.role = role;
+    n.iteration = iterations;
+    const int id = graph.addNode(n);
+    for (auto& e : links) {
+      e.a = id;
+      graph.addEdge(std::move(e));
+    }
+    return id;
+  }
+
+  // ---- Query anchors: the start and goal seed CG∩CP nodes at their own placement (grasp) --
+  void ensureAnchors() {
+    if (anchorsReady) return;
+    anchorsReady = true;
+    stage("query anchors");
+    anchorState(scene->start, true, startAnchors);
+    if (!stop()) anchorState(scene->goal, false, goalAnchors);
+  }
+
+  void anchorState(const ManipulationState& s, bool isStart, std::vector<int>& anchors) {
+    const bool placed = s.mode == ManipulationState::Mode::Placed;
+    std::uniform_int_distribution<int> pickG(0, static_cast<int>(scene->grasps.size()) - 1);
+    std::uniform_int_distribution<int> pickP(0, static_cast<int>(scene->placements.size()) - 1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int draw = 0; draw < kAnchorDraws && static_cast<int>(anchors.size()) < kAnchorsPerState && !stop(); ++draw) {
+      CgcpConfig c;
+      if (placed) {
+        c.placement = s.domain;
+        c.qPlace = s.params;
+        c.grasp = pickG(rng);
+        const VirtualChain& ch = scene->grasps[c.grasp].chain;
+        c.qGrasp = ch.lower() + (ch.upper() - ch.lower()).cwiseProduct(VectorX::NullaryExpr(ch.dimension(), [&] { return unit(rng); }));
+      } else {
+        c.grasp = s.domain;
+        c.qGrasp = s.params;
+        c.placement = pickP(rng);
+        const VirtualChain& ch = scene->placements[c.placement].chain;
+        c.qPlace = ch.lower() + (ch.upper() - ch.lower()).cwiseProduct(VectorX::NullaryExpr(ch.dimension(), [&] { return unit(rng); }));
+      }
+      for (const CgcpConfig& a : intermediates(c.grasp, c.qGrasp, c.placement, c.qPlace, s.robot)) {
+        std::optional<Segment> link;
+        if (placed)
+          link = isStart ? transit(s.robot, -1, a.q, a.grasp, s.domain, s.params, false)
+                         : transit(a.q, a.grasp, s.robot, -1, s.domain, s.params, false);
+        else
+          link = isStart ? transfer(s.robot, a.q, s.domain, s.params, false) : transfer(a.q, s.robot, s.domain, s.params, false);
+        if (!link) continue;
+        std::vector<MgEdge> links = testConnections(a, Adjacency::Type1);
+        std::vector<MgEdge> more = testConnections(a, Adjacency::Type2);
+        for (auto& e : more) {
+          const bool dup = std::any_of(links.begin(), links.end(), [&](const MgEdge& x) { return graph.connected(x.b, e.b); });
+          if (!dup) links.push_back(std::move(e));
+        }
+        const int id = addNode(a, MgNode::Role::Anchor, links);
+        anchors.push_back(id);
+        anchorLinks[id] = std::move(*link);
+        break;
+      }
+    }
+  }
+
+  bool queryConnected() const {
+    for (int s : startAnchors)
+      for (int g : goalAnchors)
+        if (graph.connected(s, g)) return true;
+    return false;
+  }
+
+  // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------
+  ExpansionEvent expand() {
+    ExpansionEvent ev;
+    ev.iteration = ++iterations;
+    ensureAnchors();
+    // NEW_CONFIG
+    std::vector<CgcpConfig> draws;
+    {
+      const Stopwatch sw;
+      for (int k = 0; k < kNewConfigDraws && draws.empty() && !stop(); ++k) draws = sampler.sample(ctx, rng);
+      cgcpTime += sw.seconds();
+    }
+    auto finish = [&](ExpansionEvent::Outcome o) {
+      ev.outcome = o;
+      ev.componentsAfter = graph.componentCount();
+      ev.nodesAfter = static_cast<int>(graph.nodes().size());
+      ev.elapsed = clock.seconds();
+      if (observer) observer->onExpansion(ev);
+      return ev;
+    };
+    if (draws.empty()) {
+      ++consecutiveFailures;
+      return finish(ExpansionEvent::Outcome::NoSample);
+    }
+    const CgcpConfig q = draws[std::uniform_int_distribution<std::size_t>(0, draws.size() - 1)(rng)];
+    ev.sample = q;
+    // ADJACENCY_CHOICE: Prob(Type1) = alpha (1 - cov), cov = 1 - 1/M after M consecutive failures.
+    const double cov = consecutiveFailures > 0 ? 1.0 - 1.0 / consecutiveFailures : 0.0;
+    const double pType1 = settings.alpha * (1.0 - cov);
+    ev.adjacency = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < pType1 ? Adjacency::Type1 : Adjacency::Type2;
+    // TEST_CONNECTIONS and the visibility rule.
+    std::vector<MgEdge> links = testConnections(q, ev.adjacency);
+    ev.linkedComponents = static_cast<int>(links.size());
+    if (stop() && links.size() <= 1) {
+      return finish(ExpansionEvent::Outcome::Rejected);
+    }
+    if (links.size() == 1) {
+      ++consecutiveFailures;
+      return finish(ExpansionEvent::Outcome::Rejected);
+    }
+    for (const auto& e : links) ev.mergedComponents.push_back(graph.component(e.b));
+    const bool connector = !links.empty();
+    ev.node = addNode(q, connector ? MgNode::Role::Connector : MgNode::Role::Guard, links);
+    consecutiveFailures = 0;
+    return finish(connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
+  }
+
+  // ---- Dichotomic transform of a Type1 path (§5.3.4) -------------------------------------
+  bool transform(const CgcpConfig& a, const CgcpConfig& b, int depth, std::vector<Segment>& out) {
+    if (stop()) return false;
+    // Type2a: transfer a -> (g_a, p_b), transit -> b.   Type2b: transit a -> (g_b, p_a), transfer -> b.
+    for (int variant = 0; variant < 2; ++variant) {
+      const bool twoA = variant == 0;
+      const CgcpConfig& g = twoA ? a : b;
+      const CgcpConfig& p = twoA ? b : a;
+      const Stopwatch sw;
+      auto mid = sampler.closeNear(g.grasp, g.qGrasp, p.placement, p.qPlace, twoA ? a.q : b.q, ctx);
+      cgcpTime += sw.seconds();
+      if (!mid) continue;
+      std::optional<Segment> first, second;
+      if (twoA) {
+        first = transfer(a.q, mid->q, a.grasp, a.qGrasp, true);
+        if (first) second = transit(mid->q, a.grasp, b.q, b.grasp, b.placement, b.qPlace, true);
+      } else {
+        first = transit(a.q, a.grasp, mid->q, b.grasp, a.placement, a.qPlace, true);
+        if (first) second = transfer(mid->q, b.q, b.grasp, b.qGrasp, true);
+      }
+      if (first && second) {
+        out.push_back(std::move(*first));
+        out.push_back(std::move(*second));
+        return true;
+      }
+    }
+    if (depth >= kMaxDichotomyDepth) return false;
+    CgcpConfig mid;
+    if (!type1.interpolate(a, b, 0.5, a.q, mid)) return false;
+    return transform(a, mid, depth + 1, out) && transform(mid, b, depth + 1, out);
+  }
+
+  // The motions of one MG edge walked a -> b (forward) or b -> a.
+  bool edgeSegments(const MgEdge& e, bool forward, std::vector<Segment>& out) {
+    std::vector<Segment> segs;
+    if (e.type == EdgeType::Type1) {
+      if (!transform(graph.nodes()[e.a].config, graph.nodes()[e.b].config, 0, segs)) return false;
+    } else {
+      segs = e.segments;
+    }
+    if (!forward) {
+      std::reverse(segs.begin(), segs.end());
+      for (auto& s : segs) std::reverse(s.waypoints.begin(), s.waypoints.end());
+    }
+    out.insert(out.end(), std::make_move_iterator(segs.begin()), std::make_move_iterator(segs.end()));
+    return true;
+  }
+
+  // ---- Smoothing ---------------------------------------------------------------------------
+  static bool sameLeaf(const Segment& x, const Segment& y) {
+    return x.kind == y.kind && x.domain == y.domain && (x.params - y.params).norm() <= 1e-12;
+  }
+
+  void mergeSegments(std::vector<Segment>& segs) {
+    std::vector<Segment> out;
+    for (auto& s : segs) {
+      if (!out.empty() && sameLeaf(out.back(), s)) {
+        out.back().waypoints.insert(out.back().waypoints.end(), s.waypoints.begin() + 1, s.waypoints.end());
+      } else {
+        out.push_back(std::move(s));
+      }
+    }
+    // A motionless segment between two of the same leaf is a no-op grasp and release.
+    for (std::size_t k = 1; k + 1 < out.size();) {
+      if (pathLength(scene->robot, out[k].waypoints) < 1e-12 && sameLeaf(out[k - 1], out[k + 1])) {
+        out[k - 1].waypoints.insert(out[k - 1].waypoints.end(), out[k + 1].waypoints.begin() + 1, out[k + 1].waypoints.end());
+        out.erase(out.begin() + static_cast<std::ptrdiff_t>(k), out.begin() + static_cast<std::ptrdiff_t>(k) + 2);
+      } else {
+        ++k;
+      }
+    }
+    segs = std::move(out);
+  }
+
+  // Replaces segments i..j (j >= i + 2, kinds differ) by one transfer/transit pair through the
+  // intermediate node of i's leaf and j's leaf, when that pair exists: re-grasps in between
+  // were useless.
+  bool removeRegrasps(std::vector<Segment>& segs, const StopCondition& until) {
+    bool changed = false;
+    for (std::size_t i = 0; i + 2 < segs.size() && !until(); ++i) {
+      for (std::size_t j = segs.size() - 1; j >= i + 2 && !until(); --j) {
+        if (segs[i].kind == segs[j].kind) continue;
+        const VectorX& qa = segs[i].waypoints.front();
+        const VectorX& qb = segs[j].waypoints.back();
+        const Segment& si = segs[i];
+        const Segment& sj = segs[j];
+        // The intermediate node holds i's grasp at j's placement, or the reverse.
+        const bool transferFirst = si.kind == Segment::Kind::Transfer;
+        const int grasp = transferFirst ? si.domain : sj.domain;
+        const VectorX& qg = transferFirst ? si.params : sj.params;
+        const int placement = transferFirst ? sj.domain : si.domain;
+        const VectorX& qp = transferFirst ? sj.params : si.params;
+        const int graspBefore = i > 0 && segs[i - 1].kind == Segment::Kind::Transfer ? segs[i - 1].domain : -1;
+        const int graspAfter = j + 1 < segs.size() && segs[j + 1].kind == Segment::Kind::Transfer ? segs[j + 1].domain : -1;
+        for (const CgcpConfig& mid : intermediates(grasp, qg, placement, qp, qa)) {
+          std::optional<Segment> first, second;
+          if (transferFirst) {
+            first = transfer(qa, mid.q, grasp, qg, false);
+            if (first) second = transit(mid.q, grasp, qb, graspAfter, placement, qp, false);
+          } else {
+            first = transit(qa, graspBefore, mid.q, grasp, placement, qp, false);
+            if (first) second = transfer(mid.q, qb, grasp, qg, false);
+          }
+          if (!first || !second) continue;
+          segs.erase(segs.begin() + static_cast<std::ptrdiff_t>(i), segs.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+          segs.insert(segs.begin() + static_cast<std::ptrdiff_t>(i), {std::move(*first), std::move(*second)});
+          changed = true;
+          break;
+        }
+        if (changed) break;
+        if (j == i + 2) break;
+      }
+      if (changed) {
+        mergeSegments(segs);
+        changed = false;
+        i = static_cast<std::size_t>(-1);  // restart: the neighbours changed
+      }
+    }
+    return true;
+  }
+
+  void shortcutSegments(std::vector<Segment>& segs, const StopCondition& until) {
+    for (std::size_t k = 0; k < segs.size() && !until(); ++k) {
+      Segment& s = segs[k];
+      if (s.waypoints.size() < 3) continue;
+      const ObjectState object = s.kind == Segment::Kind::Transit ? resting(s.domain, s.params) : held(s.domain, s.params);
+      StateValidity sv = [&](const VectorX& q) { return ctx.valid(q, object); };
+      EdgeValidity ev = [&](const VectorX& a, const VectorX& b) { return straight(a, b, object); };
+      s.waypoints = shortcutPath(scene->robot, s.waypoints, sv, ev, rng, until);
+    }
+  }
+
+  // ---- The query ---------------------------------------------------------------------------
+  std::string checkQueryState(const ManipulationState& s) {
+    const ObjectState object = s.mode == ManipulationState::Mode::Placed ? resting(s.domain, s.params) : held(s.domain, s.params);
+    if (!ctx.valid(s.robot, object)) return "in collision (" + ctx.lastCollision() + ")";
+    return {};
+  }
+
+  PlannerStatus build(const StopCondition& until, bool untilSolvable) {
+    stop = until;
+    ensureAnchors();
+    while (!stop()) {
+      if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
+      if (consecutiveFailures >= settings.ntry) return PlannerStatus::Exhausted;
+      expand();
+    }
+    if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
+    return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout;
+  }
+
+  PlanResult solve(const StopCondition& outer) {
+    PlanResult result;
+    result.start = scene->start;
+    result.goal = scene->goal;
+    const StopCondition until = outer.withTimeout(settings.timeLimit);
+    stop = until;
+    auto fail = [&](PlannerStatus s, const std::string& reason) {
+      result.solved = false;
+      result.status = toString(s);
+      result.reason = reason;
+      result.stats = statsJson(result);
+      return result;
+    };
+    if (auto p = checkQueryState(scene->start); !p.empty()) return fail(PlannerStatus::InvalidStart, "start state " + p);
+    if (auto p = checkQueryState(scene->goal); !p.empty()) return fail(PlannerStatus::InvalidGoal, "goal state " + p);
+    stage("expanding");
+    const PlannerStatus built = build(until, true);
+    if (built != PlannerStatus::Solved) {
+      std::string why;
+      if (startAnchors.empty()) why = "no CG∩CP configuration at the start could be reached by a transit or transfer path; ";
+      if (goalAnchors.empty()) why += "no CG∩CP configuration at the goal could be reached; ";
+      if (built == PlannerStatus::Exhausted)
+        why += "roadmap expansion: " + std::to_string(settings.ntry) + " consecutive failed expansions (coverage " +
+               std::to_string(1.0 - 1.0 / settings.ntry) + ") with start and goal in different components";
+      else
+        why += std::string("roadmap expansion: ") + (built == PlannerStatus::Aborted ? "stopped" : "time limit reached") +
+               " before start and goal were connected (" + std::to_string(graph.componentCount()) + " components, " +
+               std::to_string(graph.nodes().size()) + " nodes)";
+      return fail(built == PlannerStatus::Exhausted ? PlannerStatus::NotConnected : built, why);
+    }
+    stage("query");
+    auto route = graph.shortestRoute(startAnchors, goalAnchors);
+    if (!route) return fail(PlannerStatus::NotConnected, "graph search found no route");
+    std::vector<Segment> segs;
+    segs.push_back(anchorLinks.at(route->first));
+    stage("transform");
+    for (const auto& [eid, forward] : route->edges) {
+      if (!edgeSegments(graph.edges()[eid], forward, segs))
+        return fail(stop() ? (stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout) : PlannerStatus::TransformFailed,
+                    "dichotomic transform of Type1 edge " + std::to_string(eid) + " did not converge within depth " +
+                        std::to_string(kMaxDichotomyDepth));
+    }
+    segs.push_back(anchorLinks.at(route->last));
+    mergeSegments(segs);
+    const int rawSegments = static_cast<int>(segs.size());
+    stage("smoothing");
+    // Smoothing is an improvement, not a requirement: it gets a share of the remaining time.
+    const StopCondition smoothing = until.withTimeout(std::max(0.5, 0.25 * std::max(0.0, settings.timeLimit - clock.seconds())));
+    removeRegrasps(segs, smoothing);
+    shortcutSegments(segs, smoothing);
+    result.path.segments = std::move(segs);
+    result.solved = true;
+    stage("validation");
+    PathValidator validator(scene);
+    const ValidationReport report = validator.validate(result);
+    if (!report.valid) {
+      result.solved = false;
+      result.status = "invalid_path";
+      result.reason = "path validator: " + report.first.describe();
+    } else {
+      result.status = toString(PlannerStatus::Solved);
+    }
+    result.stats = statsJson(result);
+    result.stats["segments_before_smoothing"] = rawSegments;
+    return result;
+  }
+
+  nlohmann::json statsJson(const PlanResult& r) const {
+    const ConnectionStats& cs = connection.stats();
+    nlohmann::json j;
+    j["total_time_s"] = clock.seconds();
+    j["cgcp_time_s"] = cgcpTime;
+    j["connection_time_s"] = connectionTime;
+    j["collision_checks"] = ctx.counters.checks;
+    j["local_cgcp_paths"] = type1.pathsTested();
+    j["transit_transfer_paths"] = transitTransferPaths;
+    j["dynamic_updates"] = cs.dynamicUpdates;
+    j["manipulation_nodes"] = graph.nodes().size();
+    j["manipulation_paths"] = graph.edges().size();
+    j["components"] = graph.componentCount();
+    j["iterations"] = iterations;
+    j["regrasps"] = r.path.regrasps();
+    j["segments"] = r.path.segments.size();
+    j["path_length"] = r.path.length(scene->robot);
+    j["seed"] = settings.seed;
+    j["alpha"] = settings.alpha;
+    j["ntry"] = settings.ntry;
+    return j;
+  }
+};
+
+ManipulationPlanner::ManipulationPlanner(std::shared_ptr<const Scene> scene, const PlannerSettings& settings)
+    : impl_(std::make_unique<Impl>(std::move(scene), settings)) {}
+ManipulationPlanner::~ManipulationPlanner() = default;
+
+void ManipulationPlanner::setObserver(PlannerObserver* observer) { impl_->observer = observer; }
+ExpansionEvent ManipulationPlanner::expand() { return impl_->expand(); }
+PlannerStatus ManipulationPlanner::buildGraph(const StopCondition& stop, bool untilSolvable) {
+  return impl_->build(stop, untilSolvable);
+}
+PlanResult ManipulationPlanner::solve(const StopCondition& stop) { return impl_->solve(stop); }
+void ManipulationPlanner::clearQuery() {
+  // Anchors stay in the graph as ordinary nodes; the next query seeds its own.
+  impl_->startAnchors.clear();
+  impl_->goalAnchors.clear();
+  impl_->anchorLinks.clear();
+  impl_->anchorsReady = false;
+}
+const Scene& ManipulationPlanner::scene() const { return *impl_->scene; }
+
+PlannerStats ManipulationPlanner::stats() const {
+  PlannerStats s;
+  const Impl& i = *impl_;
+  s.totalTime = i.clock.seconds();
+  s.cgcpTime = i.cgcpTime;
+  s.connectionTime = i.connectionTime;
+  s.collisionChecks = i.ctx.counters.checks;
+  s.localCgcpPaths = i.type1.pathsTested();
+  s.transitTransferPaths = i.transitTransferPaths;
+  s.dynamicUpdates = i.connection.stats().dynamicUpdates;
+  s.manipulationNodes = static_cast<int>(i.graph.nodes().size());
+  s.manipulationPaths = static_cast<int>(i.graph.edges().size());
+  s.components = i.graph.componentCount();
+  s.iterations = i.iterations;
+  s.consecutiveFailures = i.consecutiveFailures;
+  return s;
+}
+
+RoadmapSnapshot ManipulationPlanner::snapshot() const {
+  const Impl& i = *impl_;
+  RoadmapSnapshot snap;
+  snap.iteration = i.iterations;
+  snap.components = i.graph.componentCount();
+  for (std::size_t n = 0; n < i.graph.nodes().size(); ++n) {
+    const MgNode& node = i.graph.nodes()[n];
+    RoadmapSnapshot::Node sn;
+    sn.id = static_cast<int>(n);
+    sn.component = i.graph.component(sn.id);
+    sn.grasp = node.config.grasp;
+    sn.placement = node.config.placement;
+    sn.objectPosition = cgcpObjectPose(*i.scene, node.config).translation();
+    sn.toolPosition = cgcpToolTarget(*i.scene, node.config).translation();
+    sn.q = node.config.q;
+    snap.nodes.push_back(std::move(sn));
+  }
+  for (const MgEdge& e : i.graph.edges()) {
+    RoadmapSnapshot::Edge se;
+    se.a = e.a;
+    se.b = e.b;
+    se.type = e.type;
+    se.objectTrace = e.objectTrace;
+    se.toolTrace = e.toolTrace;
+    snap.edges.push_back(std::move(se));
+  }
+  return snap;
+}
+
+}  // namespace regrasp
