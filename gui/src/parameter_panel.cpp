@@ -18,6 +18,7 @@ bool fitsInt(const ParameterDecl& d) { return d.min >= INT_MIN && d.max <= INT_M
 }  // namespace
 
 ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) {
+  qRegisterMetaType<regrasp::PlannerSettings>();
   auto* form = new QFormLayout(this);
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   for (const ParameterDecl& decl : plannerParameters()) {

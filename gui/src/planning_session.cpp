@@ -34,7 +34,7 @@ void PlannerWorker::reset(int generation, std::shared_ptr<const Scene> scene,
   pending_.clear();
   scene_ = std::move(scene);
   settings_ = settings;
-  emit finished(generation, QStringLiteral("reset"));
+  emit resetDone(generation);
 }
 
 bool PlannerWorker::ensurePlanner(int generation) {
@@ -151,6 +151,10 @@ PlanningSession::PlanningSession(PlannerFactory factory, QObject* parent)
   connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &PlannerWorker::progress, this, &PlanningSession::onProgress);
   connect(worker_, &PlannerWorker::finished, this, &PlanningSession::onFinished);
+  connect(worker_, &PlannerWorker::resetDone, this, [this](int) {
+    --inFlight_;
+    if (inFlight_ == 0) setState(scene_ ? State::Idle : State::NoScene);
+  });
   connect(worker_, &PlannerWorker::stage, this, [this](int generation, const QString& s) {
     if (generation == generation_) emit stageChanged(s);
   });
@@ -179,8 +183,9 @@ void PlanningSession::setState(State s) {
 }
 
 template <typename F>
-void PlanningSession::submit(State state, F&& command) {
+void PlanningSession::submit(State state, bool work, F&& command) {
   ++inFlight_;
+  if (work) ++working_;
   setState(state);
   QMetaObject::invokeMethod(worker_, std::forward<F>(command), Qt::QueuedConnection);
 }
@@ -209,23 +214,23 @@ void PlanningSession::reset() {
   }
   const int g = generation_;
   auto worker = worker_;
-  submit(State::Idle, [worker, g, scene = scene_, s = settings_] { worker->reset(g, scene, s); });
+  submit(working_ > 0 ? state_ : State::Idle, false, [worker, g, scene = scene_, s = settings_] { worker->reset(g, scene, s); });
 }
 
 void PlanningSession::run() {
-  if (!scene_ || busy()) return;
+  if (!canStart()) return;
   current_ = StopCondition();
   const int g = generation_;
   auto worker = worker_;
-  submit(State::Expanding, [worker, g, stop = current_] { worker->expand(g, -1, stop); });
+  submit(State::Expanding, true, [worker, g, stop = current_] { worker->expand(g, -1, stop); });
 }
 
 void PlanningSession::runSteps(int n) {
-  if (!scene_ || busy() || n < 0) return;
+  if (!canStart() || n < 0) return;
   current_ = StopCondition();
   const int g = generation_;
   auto worker = worker_;
-  submit(State::Expanding, [worker, g, n, stop = current_] { worker->expand(g, n, stop); });
+  submit(State::Expanding, true, [worker, g, n, stop = current_] { worker->expand(g, n, stop); });
 }
 
 void PlanningSession::step() { runSteps(1); }
@@ -242,19 +247,19 @@ void PlanningSession::stop() {
 }
 
 void PlanningSession::solve() {
-  if (!scene_ || busy()) return;
+  if (!canStart()) return;
   current_ = StopCondition();
   const int g = generation_;
   auto worker = worker_;
-  submit(State::Solving, [worker, g, stop = current_] { worker->solve(g, stop); });
+  submit(State::Solving, true, [worker, g, stop = current_] { worker->solve(g, stop); });
 }
 
 void PlanningSession::plan() {
-  if (!scene_ || busy()) return;
+  if (!canStart()) return;
   current_ = StopCondition();
   const int g = generation_;
   auto worker = worker_;
-  submit(State::Solving, [worker, g, stop = current_] { worker->plan(g, stop); });
+  submit(State::Solving, true, [worker, g, stop = current_] { worker->plan(g, stop); });
 }
 
 void PlanningSession::onProgress(const Progress& p) {
@@ -271,6 +276,7 @@ void PlanningSession::onProgress(const Progress& p) {
 
 void PlanningSession::onFinished(int generation, const QString& status) {
   --inFlight_;
+  --working_;
   if (generation == generation_) {
     if (stopRequested_) {
       stopLatencyMs_ = static_cast<double>(stopClock_.nsecsElapsed()) / 1e6;

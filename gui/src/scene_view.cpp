@@ -221,7 +221,7 @@ osg::BoundingBox SceneView::contentBounds() const {
 float SceneView::suggestedNodeRadius() const {
   const osg::BoundingBox box = contentBounds();
   if (!box.valid()) return 0.02f;
-  return std::clamp(static_cast<float>(box.radius() * 0.012), 0.005f, 0.1f);
+  return std::clamp(static_cast<float>(box.radius() * 0.016), 0.005f, 0.1f);
 }
 
 }  // namespace regrasp::gui

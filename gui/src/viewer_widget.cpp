@@ -88,8 +88,9 @@ void ViewerWidget::setView(ViewPreset preset) {
   dir.normalize();
   osg::BoundingBox box = bounds_;
   if (!box.valid()) box = osg::BoundingBox(-1, -1, 0, 1, 1, 1);
-  const osg::Vec3d centre = box.center();
-  // The smallest distance from which every corner of the box is inside the view frustum.
+  // The smallest distance from which every corner of the box is inside the view frustum, then
+  // the look-at point shifted so the box's picture is centred (a tall thin robot over a wide floor
+  // otherwise leaves an empty band at the top).
   const double aspect = height() > 0 ? static_cast<double>(width()) / height() : 1.0;
   const double tanY = std::tan(osg::DegreesToRadians(fovy_ / 2.0));
   const double tanX = tanY * aspect;
@@ -97,14 +98,28 @@ void ViewerWidget::setView(ViewPreset preset) {
   right.normalize();
   osg::Vec3d trueUp = dir ^ right;
   trueUp.normalize();
+  osg::Vec3d centre = box.center();
   double distance = 0.1;
-  for (unsigned i = 0; i < 8; ++i) {
-    const osg::Vec3d p = osg::Vec3d(box.corner(i)) - centre;
-    const double depthOffset = p * dir;  // towards the eye
-    distance = std::max(distance, std::abs(p * right) / tanX + depthOffset);
-    distance = std::max(distance, std::abs(p * trueUp) / tanY + depthOffset);
+  for (int pass = 0; pass < 3; ++pass) {
+    distance = 0.1;
+    for (unsigned i = 0; i < 8; ++i) {
+      const osg::Vec3d p = osg::Vec3d(box.corner(i)) - centre;
+      const double depthOffset = p * dir;  // towards the eye
+      distance = std::max(distance, std::abs(p * right) / tanX + depthOffset);
+      distance = std::max(distance, std::abs(p * trueUp) / tanY + depthOffset);
+    }
+    // Projected extent of the corners at that distance, in normalised screen units.
+    double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+    for (unsigned i = 0; i < 8; ++i) {
+      const osg::Vec3d p = osg::Vec3d(box.corner(i)) - centre;
+      const double depth = distance - p * dir;
+      const double x = (p * right) / (depth * tanX), y = (p * trueUp) / (depth * tanY);
+      xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+    }
+    const double dx = (xmin + xmax) / 2 * distance * tanX, dy = (ymin + ymax) / 2 * distance * tanY;
+    centre += right * dx + trueUp * dy;
   }
-  distance *= 1.06;  // a small margin
+  distance *= 1.04;  // a small margin
   const osg::Vec3d eye = centre + dir * distance;
   manipulator_->setHomePosition(eye, centre, up);
   manipulator_->setTransformation(eye, centre, up);

@@ -40,3 +40,5 @@ private:
 };
 
 }  // namespace regrasp::gui
+
+Q_DECLARE_METATYPE(regrasp::PlannerSettings)

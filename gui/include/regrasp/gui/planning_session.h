@@ -24,7 +24,7 @@ struct Progress {
 };
 
 /// Lives on the worker thread and owns the planner. Each command ends with exactly one
-/// finished() signal; long loops poll their StopCondition every iteration.
+/// finished() signal (resetDone() for reset); long loops poll their StopCondition every iteration.
 class PlannerWorker : public QObject {
   Q_OBJECT
 public:
@@ -45,6 +45,7 @@ signals:
   void stage(int generation, QString stage);
   void solved(int generation, regrasp::PlanResult result);
   void finished(int generation, QString status);
+  void resetDone(int generation);
   void failed(int generation, QString message);
 
 private:
@@ -117,7 +118,10 @@ signals:
   void cleared();
 
 private:
-  template <typename F> void submit(State state, F&& command);
+  template <typename F> void submit(State state, bool work, F&& command);
+  /// Whether a new expansion or query may start: none is queued or running (a pending reset is
+  /// fine, the command runs after it on the worker).
+  bool canStart() const { return scene_ && working_ == 0; }
   void onProgress(const Progress& p);
   void onFinished(int generation, const QString& status);
   void setState(State s);
@@ -127,7 +131,8 @@ private:
   std::shared_ptr<const Scene> scene_;
   PlannerSettings settings_, activeSettings_;
   int generation_ = 0;
-  int inFlight_ = 0;
+  int inFlight_ = 0;  // commands queued or running on the worker, resets included
+  int working_ = 0;   // of which expansions and queries
   State state_ = State::NoScene;
   StopCondition current_;
   std::vector<ExpansionEvent> events_;
