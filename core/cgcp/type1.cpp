@@ -68,33 +68,56 @@ bool Type1LocalPlanner::interpolate(const CgcpConfig& a, const CgcpConfig& b, do
   return solveIkLocal(s.robot, s.robotBase, r, out.q, kin_);
 }
 
-Type1Outcome Type1LocalPlanner::advance(const CgcpConfig& a, const CgcpConfig& b, double t0, double t1, int depth,
-                                        std::vector<CgcpConfig>& states) {
+Type1Outcome Type1LocalPlanner::advance(const CgcpConfig& a, const CgcpConfig& b, double t0, double t1, double step,
+                                        int depth, std::vector<CgcpConfig>& states) {
   const RobotModel& model = world_.scene().robot;
   const CgcpConfig& prev = states.back();
+  // Secant predictor: the passive joints keep their last velocity, so the corrector (local IK)
+  // starts closer to the solution and converges in fewer iterations.
+  VectorX seed = prev.q;
+  if (states.size() >= 2 && lastDt_ > 0.0) {
+    const VectorX velocity = model.difference(states[states.size() - 2].q, prev.q) / lastDt_;
+    for (int v : world_.scene().passiveVariables) seed[v] += (t1 - t0) * velocity[v];
+  }
   CgcpConfig next;
   Type1Outcome failure = Type1Outcome::Connected;
-  if (!interpolate(a, b, t1, prev.q, next)) {
+  if (!interpolate(a, b, t1, seed, next)) {
     failure = Type1Outcome::IkFailure;
   } else {
     const VectorX dq = model.difference(prev.q, next.q);
     double jump = 0.0;
     for (int v = 0; v < model.dof(); ++v)
       if (passive_[static_cast<std::size_t>(v)]) jump = std::max(jump, std::abs(dq[v]));
-    if (jump > settings_.maxJointStep || metric_.displacementBound(prev.q, next.q, true) > settings_.stepSize)
+    if (jump > settings_.maxJointStep || metric_.displacementBound(prev.q, next.q, true) > step)
       failure = Type1Outcome::BranchJump;
   }
   if (failure == Type1Outcome::Connected) {
     states.push_back(std::move(next));
+    lastDt_ = t1 - t0;
     return Type1Outcome::Connected;
   }
   // A smaller step may keep the continuation on its branch; a true jump or loss of closure
   // persists down to the refinement limit.
   if (depth >= kMaxRefinement) return failure;
   const double tm = 0.5 * (t0 + t1);
-  const Type1Outcome first = advance(a, b, t0, tm, depth + 1, states);
+  const Type1Outcome first = advance(a, b, t0, tm, step, depth + 1, states);
   if (first != Type1Outcome::Connected) return first;
-  return advance(a, b, tm, t1, depth + 1, states);
+  return advance(a, b, tm, t1, step, depth + 1, states);
+}
+
+Type1Outcome Type1LocalPlanner::follow(const CgcpConfig& a, const CgcpConfig& b, int n, double step,
+                                       std::vector<CgcpConfig>& states) {
+  states.clear();
+  states.push_back(a);
+  lastDt_ = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const Type1Outcome o = advance(a, b, double(k - 1) / n, double(k) / n, step, 0, states);
+    if (o != Type1Outcome::Connected) return o;
+  }
+  // The continuation ends at b's parameters and active joints; it must be b's branch too.
+  if (world_.scene().robot.distance(states.back().q, b.q) > kEndTolerance) return Type1Outcome::EndMismatch;
+  states.back() = b;
+  return Type1Outcome::Connected;
 }
 
 Type1Outcome Type1LocalPlanner::trace(const CgcpConfig& a, const CgcpConfig& b, std::vector<CgcpConfig>& states) {
@@ -105,15 +128,14 @@ Type1Outcome Type1LocalPlanner::trace(const CgcpConfig& a, const CgcpConfig& b, 
       poseDisplacement(cgcpObjectPose(s, a), cgcpObjectPose(s, b), s.object.radius());
   const double span = std::max(metric_.displacementBound(a.q, b.q, true), objectMove);
   const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.stepSize)));
-  states.push_back(a);
-  for (int k = 1; k <= n; ++k) {
-    const Type1Outcome o = advance(a, b, double(k - 1) / n, double(k) / n, 0, states);
-    if (o != Type1Outcome::Connected) return o;
+  // Most pairs fail on a joint limit or end on another branch: a coarse pass finds that for
+  // an eighth of the IK solves; only what survives it is followed at the checking resolution.
+  if (n > kCoarseFactor) {
+    const Type1Outcome coarse =
+        follow(a, b, (n + kCoarseFactor - 1) / kCoarseFactor, kCoarseFactor * settings_.stepSize, states);
+    if (coarse != Type1Outcome::Connected) return coarse;
   }
-  // The continuation ends at b's parameters and active joints; it must be b's branch too.
-  if (s.robot.distance(states.back().q, b.q) > kEndTolerance) return Type1Outcome::EndMismatch;
-  states.back() = b;
-  return Type1Outcome::Connected;
+  return follow(a, b, n, settings_.stepSize, states);
 }
 
 bool Type1LocalPlanner::connect(const CgcpConfig& a, const CgcpConfig& b, CollisionContext& ctx,

@@ -31,7 +31,8 @@ const char* toString(Type1Outcome outcome);
 /// displacement of the object's bounding sphere between the two placements; any step whose
 /// MotionMetric bound still exceeds stepSize (the passive joints left the straight line) is
 /// halved, up to kMaxRefinement times. So no point of the robot or object moves more than
-/// stepSize between two checked states. Deterministic: no random numbers.
+/// stepSize between two checked states. A pre-pass at kCoarseFactor times that step rejects
+/// most failing pairs (joint limit, other branch) at an eighth of the cost. Deterministic: no random numbers.
 class Type1LocalPlanner {
 public:
   Type1LocalPlanner(const CollisionWorld& world, const PlannerSettings& settings);
@@ -42,7 +43,8 @@ public:
   bool connect(const CgcpConfig& a, const CgcpConfig& b, CollisionContext& ctx,
                std::vector<CgcpConfig>* path = nullptr);
   /// The closure states of the interpolation without collision checks (the first step of
-  /// connect); `states` gets a ... b. Counts nothing.
+  /// connect); `states` gets a ... b. On failure it holds the states reached (those of the
+  /// coarse pre-pass when that failed). Counts nothing.
   Type1Outcome trace(const CgcpConfig& a, const CgcpConfig& b, std::vector<CgcpConfig>& states);
   /// The state at parameter t in [0, 1] of the interpolation, passive joints by IK from `seed`.
   bool interpolate(const CgcpConfig& a, const CgcpConfig& b, double t, const VectorX& seed, CgcpConfig& out);
@@ -55,16 +57,19 @@ public:
   const MotionMetric& metric() const { return metric_; }
 
   static constexpr int kMaxRefinement = 5;       // halvings of one step
+  static constexpr int kCoarseFactor = 8;        // pre-pass step, in checking steps
   static constexpr double kEndTolerance = 1e-3;  // joint distance to b that counts as b's branch
 
 private:
-  Type1Outcome advance(const CgcpConfig& a, const CgcpConfig& b, double t0, double t1, int depth,
-               std::vector<CgcpConfig>& states);
+  Type1Outcome follow(const CgcpConfig& a, const CgcpConfig& b, int n, double step, std::vector<CgcpConfig>& states);
+  Type1Outcome advance(const CgcpConfig& a, const CgcpConfig& b, double t0, double t1, double step, int depth,
+                       std::vector<CgcpConfig>& states);
   const CollisionWorld& world_;
   PlannerSettings settings_;
   MotionMetric metric_;
   KinematicsData kin_;
   std::vector<bool> passive_;  // per variable
+  double lastDt_ = 0.0;  // parameter step of the last accepted state (for the predictor)
   std::uint64_t pathsTested_ = 0;
   std::array<std::uint64_t, kOutcomes> outcomes_{};
   Type1Outcome lastOutcome_ = Type1Outcome::Connected;
