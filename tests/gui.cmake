@@ -14,6 +14,7 @@ function(regrasp_gui_test name needs_gl)
   set(env "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/${name}-config"
           "XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-runtime")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}-runtime)
+  file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/${name}-runtime PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
   if(needs_gl)
     if(NOT XVFB_RUN)
       message(WARNING "xvfb-run not found: ${name} (OpenGL) will fail without a display")

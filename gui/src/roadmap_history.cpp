@@ -18,11 +18,16 @@ std::unordered_map<int, int> componentKeys(const RoadmapSnapshot& snapshot) {
 
 void RoadmapHistory::record(const ExpansionEvent& event) {
   if (event.node >= 0) birth_.emplace(event.node, event.iteration);
+  if (counts_.empty() || event.nodesAfter > counts_.back().second)
+    counts_.emplace_back(event.iteration, event.nodesAfter);
 }
 
 int RoadmapHistory::birth(int node) const {
   auto it = birth_.find(node);
-  return it == birth_.end() ? -1 : it->second;
+  if (it != birth_.end()) return it->second;
+  auto c = std::upper_bound(counts_.begin(), counts_.end(), node,
+                            [](int id, const std::pair<int, int>& entry) { return id < entry.second; });
+  return c == counts_.end() ? -1 : c->first;
 }
 
 RoadmapSnapshot RoadmapHistory::at(const RoadmapSnapshot& latest, int iteration) const {

@@ -52,6 +52,7 @@ ExpansionEvent added(int iteration, int node) {
   ExpansionEvent e;
   e.iteration = iteration;
   e.node = node;
+  e.nodesAfter = node + 1;
   e.outcome = ExpansionEvent::Outcome::Guard;
   return e;
 }
@@ -181,6 +182,7 @@ private slots:
     for (const auto& e : {added(1, 0), added(2, 1), added(5, 2), added(7, 3)}) h.record(e);
     ExpansionEvent rejected;
     rejected.iteration = 6;
+    rejected.nodesAfter = 3;
     h.record(rejected);  // no node: changes nothing
 
     const RoadmapSnapshot at1 = h.at(latest, 1);
@@ -205,6 +207,26 @@ private slots:
     QCOMPARE(h.at(latest, 9).nodes.size(), std::size_t(5));
     QCOMPARE(h.birth(3), 7);
     QCOMPARE(h.birth(4), -1);
+  }
+
+  void historyDatesNodesAddedTogetherInOneStep() {
+    // Step 3 adds nodes 1, 2 and 3 (three IK branches of one draw); the event names node 1 only.
+    RoadmapSnapshot latest;
+    latest.iteration = 4;
+    latest.nodes = {node(0, 0), node(1, 1), node(2, 1), node(3, 1)};
+    latest.edges = {edge(1, 2), edge(2, 3)};
+    RoadmapHistory h;
+    ExpansionEvent first = added(1, 0), multi = added(3, 1), none;
+    multi.nodesAfter = 4;
+    none.iteration = 4;
+    none.nodesAfter = 4;
+    for (const auto& e : {first, multi, none}) h.record(e);
+    QCOMPARE(h.birth(2), 3);
+    QCOMPARE(h.birth(3), 3);
+    QCOMPARE(h.at(latest, 2).nodes.size(), std::size_t(1));
+    const RoadmapSnapshot at3 = h.at(latest, 3);
+    QCOMPARE(at3.nodes.size(), std::size_t(4));
+    QCOMPARE(at3.components, 2);
   }
 
   // --- path playback --------------------------------------------------------------------------

@@ -1,0 +1,352 @@
+// The studio end to end under Xvfb (QtTest, label `gl`): the Cage scene loaded and rendered, the
+// real planner on the worker thread, the drawing matching the planner's snapshots, Step, Stop,
+// responsiveness, event replay, error reporting, drag and drop, remembered layout, and the
+// headless hooks of the regrasp-studio executable.
+#include <QAction>
+#include <QApplication>
+#include <QDockWidget>
+#include <QDropEvent>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QtTest>
+#include <set>
+
+#include "regrasp/gui/event_log.h"
+#include "regrasp/gui/main_window.h"
+#include "regrasp/gui/path_player.h"
+#include "regrasp/gui/studio.h"
+#include "regrasp/manip/planner.h"
+
+using namespace regrasp;
+using namespace regrasp::gui;
+
+namespace {
+
+QString cagePath() { return QStringLiteral(REGRASP_SOURCE_DIR "/scenes/cage/scene.yaml"); }
+
+bool waitIdle(PlanningSession& s, int ms) {
+  QElapsedTimer t;
+  t.start();
+  while (s.busy() && t.elapsed() < ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+  QCoreApplication::processEvents();
+  return !s.busy();
+}
+
+/// Share of pixels that differ from the corner (background) colour, and how many distinct
+/// colours the image has (coarsely quantised): a blank or one-colour frame fails both.
+struct ImageFacts {
+  double foreground = 0;
+  int colours = 0;
+};
+ImageFacts facts(const QImage& image) {
+  ImageFacts f;
+  if (image.isNull()) return f;
+  const QRgb bg = image.pixel(2, 2);
+  std::set<int> colours;
+  long differing = 0, total = 0;
+  for (int y = 0; y < image.height(); y += 2)
+    for (int x = 0; x < image.width(); x += 2) {
+      const QRgb p = image.pixel(x, y);
+      ++total;
+      if (std::abs(qRed(p) - qRed(bg)) + std::abs(qGreen(p) - qGreen(bg)) + std::abs(qBlue(p) - qBlue(bg)) > 30)
+        ++differing;
+      colours.insert((qRed(p) / 16) << 8 | (qGreen(p) / 16) << 4 | (qBlue(p) / 16));
+    }
+  f.foreground = static_cast<double>(differing) / static_cast<double>(total);
+  f.colours = static_cast<int>(colours.size());
+  return f;
+}
+
+}  // namespace
+
+class StudioTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<MainWindow> window_;
+  QTemporaryDir settingsDir_;
+
+private slots:
+  void initTestCase() {
+    // Interactive windows below read and write settings: keep them in a scratch directory.
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settingsDir_.path());
+    MainWindowOptions o;
+    o.interactive = false;
+    window_ = std::make_unique<MainWindow>(o);
+    window_->resize(1400, 900);
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  }
+  void cleanupTestCase() { window_.reset(); }
+
+  void withoutSceneTheWindowIsUsable() {
+    QVERIFY(!window_->session().scene());
+    QCOMPARE(window_->session().state(), PlanningSession::State::NoScene);
+    const QImage frame = window_->viewer()->renderImage();
+    QVERIFY(!frame.isNull());
+    QVERIFY(facts(frame).foreground > 0.01);  // the floor grid
+  }
+
+  void loadsAndRendersTheCage() {
+    QVERIFY2(window_->openScene(cagePath()), qPrintable(window_->lastError()));
+    QVERIFY(window_->session().scene());
+    QVERIFY(waitIdle(window_->session(), 60000));
+    const int before = window_->viewer()->framesRendered();
+    const QImage frame = window_->viewer()->renderImage();
+    QVERIFY(window_->viewer()->framesRendered() > before);
+    const ImageFacts f = facts(frame);
+    qInfo("Cage frame %dx%d: %.0f%% foreground, %d colours", frame.width(), frame.height(),
+          100 * f.foreground, f.colours);
+    QVERIFY2(f.foreground > 0.25, "the framed scene should fill a good part of the view");
+    QVERIFY(f.colours > 40);
+  }
+
+  void run200StepsOnTheWorkerAndDrawEverySnapshotNode() {
+    PlanningSession& s = window_->session();
+    QSignalSpy progressed(&s, &PlanningSession::progressed);
+    s.runSteps(200);
+    QCOMPARE(s.state(), PlanningSession::State::Expanding);
+    QVERIFY2(waitIdle(s, 600000), "200 expansion steps did not finish in 10 minutes");
+    QCOMPARE(s.lastStatus(), QStringLiteral("done"));
+    QCOMPARE(s.stats().iterations, 200);
+    QCOMPARE(static_cast<int>(s.events().size()), 200);
+    QCOMPARE(s.snapshot()->iteration, 200);
+    QVERIFY(progressed.count() >= 1);
+    const auto& snap = *s.snapshot();
+    qInfo("after 200 steps: %zu nodes, %d components, %zu edges, %llu collision checks", snap.nodes.size(),
+          snap.components, snap.edges.size(), static_cast<unsigned long long>(s.stats().collisionChecks));
+    QVERIFY(!snap.nodes.empty());
+    // The drawing is the snapshot: one marker per node, one polyline per edge.
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(snap.nodes.size()));
+    QCOMPARE(window_->drawnIteration(), 200);
+    const auto& roadmap = window_->sceneView().roadmap();
+    QCOMPARE(roadmap.drawnEdges(false) + roadmap.drawnEdges(true), static_cast<int>(snap.edges.size()));
+    QCOMPARE(s.events().back().nodesAfter, static_cast<int>(snap.nodes.size()));
+
+    // The same seed in a planner of our own gives the same roadmap: the studio shows the planner's
+    // real result, not an approximation of it.
+    ManipulationPlanner reference(s.scene(), s.activeSettings());
+    for (int i = 0; i < 200; ++i) reference.expand();
+    const RoadmapSnapshot expected = reference.snapshot();
+    QCOMPARE(snap.nodes.size(), expected.nodes.size());
+    QCOMPARE(snap.edges.size(), expected.edges.size());
+    for (std::size_t i = 0; i < expected.nodes.size(); ++i) {
+      QCOMPARE(snap.nodes[i].id, expected.nodes[i].id);
+      QVERIFY(snap.nodes[i].objectPosition.isApprox(expected.nodes[i].objectPosition, 1e-12));
+    }
+    QCOMPARE(s.stats().collisionChecks, reference.stats().collisionChecks);
+  }
+
+  void stepAdvancesExactlyOneIteration() {
+    PlanningSession& s = window_->session();
+    const int before = s.stats().iterations;
+    const auto events = s.events().size();
+    s.step();
+    QVERIFY(waitIdle(s, 120000));
+    QCOMPARE(s.stats().iterations, before + 1);
+    QCOMPARE(s.events().size(), events + 1);
+    QCOMPARE(s.events().back().iteration, before + 1);
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
+  }
+
+  void eventLoopStaysResponsiveAndStopIsPrompt() {
+    PlanningSession& s = window_->session();
+    // A 10 ms timer on the GUI thread: its longest silence while the planner runs says whether
+    // the event loop kept turning. Software GL (llvmpipe) makes each repaint slow, so individual
+    // gaps of a frame or two are normal; planning on this thread would silence it throughout.
+    int ticks = 0;
+    qint64 longestGap = 0;
+    QElapsedTimer sinceTick;
+    QTimer timer;
+    timer.setInterval(10);
+    connect(&timer, &QTimer::timeout, [&] {
+      if (sinceTick.isValid()) longestGap = std::max(longestGap, sinceTick.elapsed());
+      sinceTick.restart();
+      ++ticks;
+    });
+    const int frames = window_->viewer()->framesRendered();
+    const int before = s.stats().iterations;
+    s.run();
+    timer.start();
+    sinceTick.start();
+    QElapsedTimer clock;
+    clock.start();
+    while (clock.elapsed() < 2000 && s.busy()) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    const bool stillRunning = s.busy();
+    const qint64 spent = clock.elapsed();
+    s.stop();
+    QVERIFY(waitIdle(s, 10000));
+    timer.stop();
+    qInfo("while planning: %d timer ticks in %lld ms (longest gap %lld ms), %d frames, %d iterations; "
+          "stop latency %.1f ms",
+          ticks, static_cast<long long>(spent), static_cast<long long>(longestGap),
+          window_->viewer()->framesRendered() - frames, s.stats().iterations - before, s.lastStopLatency());
+    QVERIFY(stillRunning);  // the planner was still busy, so the measurement covers planning
+    QVERIFY2(ticks >= 10, "the event loop was blocked while planning");
+    QVERIFY2(longestGap < spent / 2, "the event loop was blocked while planning");
+    QVERIFY(s.stats().iterations > before);
+    QCOMPARE(s.lastStatus(), QStringLiteral("stopped"));
+    QVERIFY2(s.lastStopLatency() < 1000, "Stop must end the worker promptly");
+    QVERIFY(window_->viewer()->framesRendered() > frames);
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
+  }
+
+  void selectingAnEventShowsItsSampleAndReplaysTheRoadmap() {
+    PlanningSession& s = window_->session();
+    int added = -1;
+    for (std::size_t i = 0; i < s.events().size(); ++i)
+      if (s.events()[i].node >= 0 && s.events()[i].iteration > 1) {
+        added = static_cast<int>(i);
+        break;
+      }
+    QVERIFY(added >= 0);
+    const ExpansionEvent& e = s.events()[static_cast<std::size_t>(added)];
+    window_->eventLog()->selectEvent(added);
+    QCoreApplication::processEvents();
+    QVERIFY(window_->sceneView().previewVisible());
+    QCOMPARE(window_->drawnIteration(), e.iteration);
+    QCOMPARE(window_->drawnRoadmapNodes(), e.nodesAfter);
+    window_->eventLog()->setTimeline(0);
+    QCOMPARE(window_->drawnRoadmapNodes(), 0);
+    window_->eventLog()->setTimeline(s.snapshot()->iteration);  // back to live
+    QVERIFY(window_->eventLog()->live());
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
+    window_->eventLog()->selectEvent(-1);
+    QVERIFY(!window_->sceneView().previewVisible());
+  }
+
+  void resetClearsTheRoadmap() {
+    PlanningSession& s = window_->session();
+    s.reset();
+    QVERIFY(waitIdle(s, 60000));
+    QCOMPARE(static_cast<int>(s.events().size()), 0);
+    QCOMPARE(window_->drawnRoadmapNodes(), 0);
+  }
+
+  void badSceneShowsFileLineReasonAndKeepsRunning() {
+    QTemporaryDir dir;
+    const QString bad = dir.filePath(QStringLiteral("broken.yaml"));
+    {
+      QFile f(bad);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("name: broken\nrobot:\n  urdf: [unclosed\n");
+    }
+    MainWindow w;  // interactive: the error goes to a message box
+    w.show();
+    QVERIFY(!w.openScene(bad));
+    QVERIFY(w.lastError().startsWith(bad + QStringLiteral(":")));
+    QRegularExpression fileLine(QRegularExpression::escape(bad) + QStringLiteral(":\\d+: \\S"));
+    QVERIFY2(fileLine.match(w.lastError()).hasMatch(), qPrintable(w.lastError()));
+    auto* box = w.findChild<QMessageBox*>(QStringLiteral("errorBox"));
+    QVERIFY(box);
+    QVERIFY(box->isVisible());
+    QCOMPARE(box->text(), w.lastError());
+    box->close();
+    QVERIFY(!w.openScene(dir.filePath(QStringLiteral("missing.yaml"))));
+    QVERIFY(w.lastError().contains(QStringLiteral("missing.yaml")));
+    for (auto* b : w.findChildren<QMessageBox*>()) b->close();
+    QVERIFY(!w.session().scene());  // nothing half-loaded
+  }
+
+  void droppingASceneFileOpensIt() {
+    MainWindowOptions o;
+    o.interactive = false;
+    MainWindow w(o);
+    w.show();
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(cagePath())});
+    QDragEnterEvent enter(QPoint(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(&w, &drop);
+    QVERIFY2(w.session().scene(), qPrintable(w.lastError()));
+    QCOMPARE(QString::fromStdString(w.session().scene()->name), QStringLiteral("Cage"));
+    QMimeData text;
+    text.setUrls({QUrl::fromLocalFile(QStringLiteral("/tmp/notes.txt"))});
+    QDragEnterEvent refused(QPoint(50, 50), Qt::CopyAction, &text, Qt::LeftButton, Qt::NoModifier);
+    refused.setAccepted(false);
+    QApplication::sendEvent(&w, &refused);
+    QVERIFY(!refused.isAccepted());
+    waitIdle(w.session(), 60000);
+  }
+
+  void layoutAndRecentFilesAreRemembered() {
+    QSize size;
+    {
+      MainWindow first;
+      first.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&first));
+      QVERIFY2(first.openScene(cagePath()), qPrintable(first.lastError()));
+      auto* stats = first.findChild<QDockWidget*>(QStringLiteral("statsDock"));
+      QVERIFY(stats);
+      stats->hide();
+      first.resize(1234, 777);
+      QCoreApplication::processEvents();
+      size = first.size();  // what the window allowed (docks have minimum heights)
+      first.close();
+      waitIdle(first.session(), 60000);
+    }
+    MainWindow second;
+    second.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&second));
+    QVERIFY(second.findChild<QDockWidget*>(QStringLiteral("statsDock"))->isHidden());
+    QVERIFY(!second.findChild<QDockWidget*>(QStringLiteral("eventDock"))->isHidden());
+    QCOMPARE(second.size(), size);
+    bool listed = false;
+    for (QAction* a : second.recentMenu()->actions())
+      if (a->data().toString() == QFileInfo(cagePath()).absoluteFilePath()) listed = true;
+    QVERIFY2(listed, "the opened scene is in File > Open Recent");
+  }
+
+  void headlessHooksRenderAndExit() {
+    QTemporaryDir dir;
+    const QString png = dir.filePath(QStringLiteral("cage.png"));
+    QProcess p;
+    p.start(QStringLiteral(REGRASP_STUDIO_EXE),
+            {cagePath(), QStringLiteral("--run-steps"), QStringLiteral("20"), QStringLiteral("--print-stats"),
+             QStringLiteral("--screenshot"), png, QStringLiteral("--size"), QStringLiteral("1000x700"),
+             QStringLiteral("--hide-docks")});
+    QVERIFY(p.waitForFinished(600000));
+    const QString out = QString::fromLocal8Bit(p.readAllStandardOutput());
+    QVERIFY2(p.exitCode() == 0, qPrintable(QStringLiteral("exit %1: %2").arg(p.exitCode()).arg(QString::fromLocal8Bit(p.readAllStandardError()))));
+    QVERIFY(out.contains(QStringLiteral("iterations 20")));
+    // The drawn node count printed by the studio equals the snapshot's.
+    QRegularExpression drawn(QStringLiteral("drawn_nodes (\\d+)\\nsnapshot_nodes (\\d+)"));
+    const auto m = drawn.match(out);
+    QVERIFY2(m.hasMatch(), qPrintable(out));
+    QCOMPARE(m.captured(1), m.captured(2));
+    const QImage image(png);
+    QVERIFY(!image.isNull());
+    QVERIFY(facts(image).foreground > 0.25);
+
+    // A bad scene: exit 2 and one `error: FILE:LINE: reason` line, no crash.
+    const QString bad = dir.filePath(QStringLiteral("bad.yaml"));
+    {
+      QFile f(bad);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("name: x\nobstacles: {\n");
+    }
+    QProcess q;
+    q.start(QStringLiteral(REGRASP_STUDIO_EXE), {bad, QStringLiteral("--screenshot"), dir.filePath(QStringLiteral("x.png"))});
+    QVERIFY(q.waitForFinished(60000));
+    QCOMPARE(q.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(q.exitCode(), 2);
+    const QString err = QString::fromLocal8Bit(q.readAllStandardError());
+    QVERIFY2(err.contains(QStringLiteral("error: ") + bad + QStringLiteral(":")), qPrintable(err));
+    QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("x.png"))));
+  }
+};
+
+int main(int argc, char** argv) {
+  regrasp::gui::setDefaultSurfaceFormat();  // before the QApplication, as the studio does
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("Regrasp"));
+  QApplication::setApplicationName(QStringLiteral("regrasp-studio-test"));
+  StudioTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_studio.moc"
