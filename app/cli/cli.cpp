@@ -104,7 +104,7 @@ const CommandEntry kCommands[] = {
     {"info", cmdInfo, "info SCENE                      describe a scene and check start/goal"},
     {"plan", cmdPlan, "plan SCENE [--alpha A] [--ntry N] [--seed S] [--time-limit T] [--out FILE.json]  solve the scene"},
     {"validate", cmdValidate, "validate SCENE FILE.json        re-check a result file"},
-    {"explore", cmdExplore, "explore SCENE [--seed S] [--ntry N] [--out FILE.json] [--nodes]  CG∩CP visibility roadmap"},
+    {"explore", cmdExplore, "explore SCENE [--seed S] [--ntry N] [--query-draws N] [--out FILE.json] [--nodes]  CG∩CP visibility roadmap"},
     {"bench-connect", cmdBenchConnect,
      "bench-connect SCENE [--queries N] [--seed S] [--budget SEC] [--out FILE.json] [--cache FILE|auto] [--no-ompl] [--per-query]  transit/transfer planners side by side"},
 };

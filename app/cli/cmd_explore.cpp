@@ -1,13 +1,12 @@
 // regrasp explore SCENE: builds only the CG∩CP visibility roadmap (paper §4.2, §5.1) and
 // reports its components as JSON.
-#include <fstream>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "planner_options.h"
 #include "regrasp/cgcp/visibility_prm.h"
-#include "regrasp/parameters.h"
 #include "regrasp/scene.h"
 
 namespace regrasp::cli {
@@ -20,8 +19,8 @@ nlohmann::json vectorJson(const VectorX& v) {
   return a;
 }
 
-nlohmann::json exploreJson(const Scene& s, const PlannerSettings& settings, CgcpVisibilityPrm& prm,
-                           CgcpExploreStatus status, bool withNodes) {
+nlohmann::json exploreJson(const Scene& s, const PlannerSettings& settings, long long queryDraws,
+                           CgcpVisibilityPrm& prm, CgcpExploreStatus status, bool withNodes) {
   const CgcpExploreStats st = prm.stats();
   const SamplerCounters& sc = prm.sampler().counters();
   const std::vector<CgcpComponent> comps = prm.components();
@@ -30,6 +29,7 @@ nlohmann::json exploreJson(const Scene& s, const PlannerSettings& settings, Cgcp
   j["status"] = toString(status);
   j["seed"] = settings.seed;
   j["ntry"] = settings.ntry;
+  j["query_draws"] = queryDraws;
   j["components"] = comps.size();
   j["nodes"] = prm.nodes().size();
   j["guards"] = prm.guardCount();
@@ -93,32 +93,28 @@ nlohmann::json exploreJson(const Scene& s, const PlannerSettings& settings, Cgcp
 }  // namespace
 
 int cmdExplore(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
-  // Every declared planner parameter is a flag (--seed, --ntry, --time_limit, ...).
-  std::vector<std::string> valued{"out"};
-  for (const ParameterDecl& d : plannerParameters()) valued.push_back(d.name);
+  // Every declared planner parameter is a flag (--seed, --ntry, --time-limit, ...).
+  std::vector<std::string> valued = plannerFlags();
+  valued.push_back("out");
+  valued.push_back("query-draws");
   Args args(argv, valued, {"nodes"});
   if (args.positional().size() != 1) throw UsageError("expected one scene file");
   auto scene = loadScene(args.positional()[0]);
   PlannerSettings settings = scene->planner;
-  for (const ParameterDecl& d : plannerParameters()) {
-    const auto v = args.getDouble(d.name);
-    if (!v) continue;
-    try {
-      setParameter(settings, d, *v);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("option --") + e.what());
-    }
-  }
+  applyPlannerFlags(args, settings);
+  const long long queryDraws = args.getInt("query-draws").value_or(0);
+  if (queryDraws < 0 || queryDraws > 1000000) throw UsageError("option --query-draws: expected 0 to 1000000");
   const CollisionWorld world(scene);
   CgcpVisibilityPrm prm(world, settings);
-  const CgcpExploreStatus status = prm.run(StopCondition::timeout(settings.timeLimit));
-  const nlohmann::json j = exploreJson(*scene, settings, prm, status, args.has("nodes"));
-  if (const auto file = args.get("out")) {
-    std::ofstream f(*file);
-    if (!f) return reportError(err, "cannot write '" + *file + "'");
-    f << j.dump(2) << "\n";
-    if (!f) return reportError(err, "failed writing '" + *file + "'");
-  }
+  const StopCondition stop = StopCondition::timeout(settings.timeLimit);
+  // Draws at the query's placements first: uniform draws may never land there (a bar inside
+  // the Cage), and the visibility rule keeps only what the roadmap does not already cover.
+  for (const ManipulationState* state : {&scene->start, &scene->goal})
+    if (state->mode == ManipulationState::Mode::Placed)
+      for (long long k = 0; k < queryDraws && !stop(); ++k) prm.expandAt(state->domain, state->params);
+  const CgcpExploreStatus status = prm.run(stop);
+  const nlohmann::json j = exploreJson(*scene, settings, queryDraws, prm, status, args.has("nodes"));
+  if (const auto file = args.get("out")) writeFileAtomically(*file, j.dump(2) + "\n");
   out << j.dump(2) << std::endl;
   if (status == CgcpExploreStatus::Exhausted) {
     err << "explore: no CG∩CP configuration found in " << CgcpVisibilityPrm::kMaxEmptyDraws

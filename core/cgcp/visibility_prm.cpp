@@ -71,13 +71,37 @@ int CgcpVisibilityPrm::test(const CgcpConfig& candidate, std::vector<std::pair<i
 
 CgcpExpansion CgcpVisibilityPrm::expand() {
   const Stopwatch watch;
-  CgcpExpansion e;
   ++draws_;
   const std::vector<CgcpConfig> branches = sampler_.sample(ctx_, rng_);
-  e.candidates = static_cast<int>(branches.size());
   consecutiveEmpty_ = branches.empty() ? consecutiveEmpty_ + 1 : 0;
+  CgcpExpansion e = insert(branches);
+  time_ += watch.seconds();
+  return e;
+}
+
+CgcpExpansion CgcpVisibilityPrm::expandAt(int placement, const VectorX& qPlace) {
+  const Stopwatch watch;
+  const Scene& s = world_.scene();
+  std::uniform_int_distribution<int> gi(0, static_cast<int>(s.grasps.size()) - 1);
+  const int grasp = gi(rng_);
+  const VirtualChain& chain = s.grasps[static_cast<std::size_t>(grasp)].chain;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  VectorX qGrasp(chain.dimension());
+  for (int k = 0; k < chain.dimension(); ++k) {
+    const VirtualJoint& j = chain.joints[static_cast<std::size_t>(k)];
+    qGrasp[k] = j.lower + unit(rng_) * (j.upper - j.lower);
+  }
+  ++draws_;
+  CgcpExpansion e = insert(sampler_.close(grasp, qGrasp, placement, qPlace, ctx_, rng_));
+  time_ += watch.seconds();
+  return e;
+}
+
+CgcpExpansion CgcpVisibilityPrm::insert(const std::vector<CgcpConfig>& candidates) {
+  CgcpExpansion e;
+  e.candidates = static_cast<int>(candidates.size());
   std::vector<std::pair<int, int>> seenBy;
-  for (const CgcpConfig& c : branches) {
+  for (const CgcpConfig& c : candidates) {
     ++candidates_;
     const int seen = test(c, seenBy);
     if (seen == 1) {
@@ -88,7 +112,7 @@ CgcpExpansion CgcpVisibilityPrm::expand() {
     consecutiveDiscards_ = 0;
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back({c, seen == 0 ? CgcpNode::Kind::Guard : CgcpNode::Kind::Connector,
-                      static_cast<int>(draws_ - 1)});
+                      static_cast<int>(draws_) - 1});
     parent_.push_back(id);
     guardsOf_.emplace_back();
     e.added.push_back(id);
@@ -104,7 +128,6 @@ CgcpExpansion CgcpVisibilityPrm::expand() {
       }
     }
   }
-  time_ += watch.seconds();
   return e;
 }
 

@@ -64,6 +64,19 @@ TEST(CliExplore, NodesFlagListsNodesAndEdges) {
   EXPECT_EQ(j["node_list"][0]["q_place"].size(), 3u);
 }
 
+TEST(CliExplore, QueryDrawsPutNodesAtTheStartPlacement) {
+  std::string out, err;
+  ASSERT_EQ(runCli({"explore", kScene, "--ntry", "3", "--query-draws", "2", "--nodes"}, out, err), 0) << err;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["query_draws"], 2);
+  ASSERT_FALSE(j["node_list"].empty());
+  // The first guard comes from a draw at the start placement [0.1, 0.4, 0].
+  const auto& first = j["node_list"][0];
+  EXPECT_EQ(first["kind"], "guard");
+  EXPECT_DOUBLE_EQ(first["q_place"][0].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(first["q_place"][1].get<double>(), 0.4);
+}
+
 TEST(CliExplore, NoConfigurationIsAFailure) {
   std::string out, err;
   EXPECT_EQ(runCli({"explore", TEST_DATA_DIR "/cgcp/arm_out_of_reach.yaml"}, out, err), 1);
@@ -77,6 +90,8 @@ TEST(CliExplore, BadInputExitsTwoWithOneErrorLine) {
       {"explore", kScene, "--ntry", "many"},
       {"explore", kScene, "--ntry", "0"},
       {"explore", kScene, "--seed", "1.5"},
+      {"explore", kScene, "--query-draws", "-1"},
+      {"explore", kScene, "--time-limit", "-3"},
       {"explore", kScene, "--bogus", "1"},
       {"explore", kScene, kScene},
   };

@@ -19,7 +19,7 @@ struct CgcpNode {
   enum class Kind { Guard, Connector };
   CgcpConfig config;
   Kind kind = Kind::Guard;
-  int sample = 0;  // index of the NEW_CONFIG draw that produced it (insertion time)
+  int sample = 0;  // index of the draw that produced it (insertion time); -1 when inserted
 };
 
 /// A Type1 edge between two nodes (a guard and a connector).
@@ -67,6 +67,12 @@ public:
 
   /// One NEW_CONFIG draw and the visibility test of each of its branches.
   CgcpExpansion expand();
+  /// One draw at a given placement (a random grasp class and parameters, active joints
+  /// RLG-style), e.g. the placement of a query's start or goal, where uniform draws may
+  /// almost never land (the bar inside the Cage). The visibility rule applies as for expand().
+  CgcpExpansion expandAt(int placement, const VectorX& qPlace);
+  /// The visibility test of given CG∩CP configurations, in order.
+  CgcpExpansion insert(const std::vector<CgcpConfig>& candidates);
   /// Expands until settings.ntry consecutive candidates are discarded, `stop` fires, or
   /// kMaxEmptyDraws consecutive draws fail.
   CgcpExploreStatus run(const StopCondition& stop);
