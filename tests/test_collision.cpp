@@ -48,7 +48,7 @@ TEST(Collision, ObjectStatesAreChecked) {
   CollisionContext ctx(world);
   // The bar placed inside the long wall collides with it.
   VectorX p(3);
-  p << 0.0, -0.5, 0.0;
+  p << 0.0, -0.42, 0.0;
   EXPECT_FALSE(ctx.valid(scene->start.robot, ObjectState::placed(scene->placements[0].objectPose(p))));
   EXPECT_NE(ctx.lastCollision().find("long_wall"), std::string::npos);
   // Resting on the floor (lifted by the placement clearance) is not a collision.

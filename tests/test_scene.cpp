@@ -53,9 +53,9 @@ TEST(Scene, CageLoads) {
   ASSERT_EQ(s->placements.size(), 1u);
   EXPECT_EQ(s->grasps[0].chain.dimension(), 1);
   EXPECT_EQ(s->placements[0].chain.dimension(), 3);
-  // Face translations are clipped to the 1.8 m x 1.8 m support face.
-  EXPECT_DOUBLE_EQ(s->placements[0].chain.joints[0].lower, -0.9);
-  EXPECT_DOUBLE_EQ(s->placements[0].chain.joints[1].upper, 0.9);
+  // Face translations are clipped to the 1.6 m x 1.6 m support face.
+  EXPECT_DOUBLE_EQ(s->placements[0].chain.joints[0].lower, -0.8);
+  EXPECT_DOUBLE_EQ(s->placements[0].chain.joints[1].upper, 0.8);
   EXPECT_NEAR(s->placements[0].chain.joints[2].upper, kPi, 1e-12);  // `pi` in YAML
   EXPECT_DOUBLE_EQ(s->planner.alpha, 0.9);
   EXPECT_EQ(s->start.mode, ManipulationState::Mode::Placed);
@@ -91,7 +91,7 @@ TEST(Scene, WrongType) {
 }
 
 TEST(Scene, MissingMesh) {
-  LoadError e = loadError("mesh.yaml", replaced(cageText(), "shape: {type: box, size: [0.50, 0.04, 0.04], color: [0.90, 0.20, 0.15]}",
+  LoadError e = loadError("mesh.yaml", replaced(cageText(), "shape: {type: box, size: [0.40, 0.04, 0.04], color: [0.90, 0.20, 0.15]}",
                                                 "shape: {type: mesh, file: missing_bar.stl}"));
   EXPECT_NE(e.reason().find("object.shape.file"), std::string::npos) << e.what();
   EXPECT_NE(e.reason().find("not found"), std::string::npos) << e.what();
@@ -103,12 +103,12 @@ TEST(Scene, UnknownLink) {
 }
 
 TEST(Scene, EmptyRange) {
-  LoadError e = loadError("range.yaml", replaced(cageText(), "range: [-0.23, 0.23]", "range: [0.23, -0.23]"));
+  LoadError e = loadError("range.yaml", replaced(cageText(), "range: [-0.18, 0.18]", "range: [0.18, -0.18]"));
   EXPECT_NE(e.reason().find("empty range"), std::string::npos) << e.what();
 }
 
 TEST(Scene, NaNIsRejected) {
-  LoadError e = loadError("nan.yaml", replaced(cageText(), "params: [0.45, 0.0, 1.5708]", "params: [.nan, 0.0, 1.5708]"));
+  LoadError e = loadError("nan.yaml", replaced(cageText(), "params: [0.45, -0.02, 1.5708]", "params: [.nan, 0.0, 1.5708]"));
   EXPECT_NE(e.reason().find("NaN"), std::string::npos) << e.what();
   EXPECT_NE(e.reason().find("start.placement.params[0]"), std::string::npos) << e.what();
 }

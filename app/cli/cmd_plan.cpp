@@ -42,7 +42,7 @@ private:
 int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> valued = plannerFlags();
   valued.push_back("out");
-  Args args(argv, valued, {"quiet"});
+  Args args(argv, valued, {"quiet", "graph"});
   if (args.positional().size() != 1) throw UsageError("expected one scene file");
   auto scene = loadScene(args.positional()[0]);
   PlannerSettings settings = scene->planner;
@@ -66,7 +66,21 @@ int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostrea
       << " dynamic updates (seed " << settings.seed << ", alpha " << settings.alpha << ")\n";
   if (!result.solved) out << "  reason: " << result.reason << "\n";
   if (auto file = args.get("out")) {
-    writeFileAtomically(*file, toJson(*scene, result).dump(1) + "\n");
+    nlohmann::json j = toJson(*scene, result);
+    if (args.has("graph")) {
+      // The manipulation graph itself, for inspection: nodes with their classes, parameters and
+      // component, edges with their type.
+      const RoadmapSnapshot snap = planner.snapshot();
+      nlohmann::json nodes = nlohmann::json::array(), edges = nlohmann::json::array();
+      for (const auto& n : snap.nodes)
+        nodes.push_back({{"id", n.id}, {"component", n.component}, {"grasp", n.grasp}, {"placement", n.placement},
+                         {"object", {n.objectPosition.x(), n.objectPosition.y(), n.objectPosition.z()}},
+                         {"q", std::vector<double>(n.q.data(), n.q.data() + n.q.size())}});
+      for (const auto& e : snap.edges)
+        edges.push_back({{"a", e.a}, {"b", e.b}, {"type", e.type == EdgeType::Type1 ? "type1" : e.type == EdgeType::Type2a ? "type2a" : "type2b"}});
+      j["graph"] = {{"nodes", nodes}, {"edges", edges}};
+    }
+    writeFileAtomically(*file, j.dump(1) + "\n");
     out << "  result written to " << *file << "\n";
   }
   return result.solved ? kOk : kFailed;

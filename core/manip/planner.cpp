@@ -31,12 +31,13 @@ namespace {
 // Tuning constants of the manipulation planner (documented in docs/architecture.md).
 constexpr int kNewConfigDraws = 50;        // NEW_CONFIG draws before an expansion gives up
 constexpr int kType1PerComponent = 20;     // nearest same-(i,j) nodes tried per component
-constexpr int kType2PerComponent = 4;      // nearest nodes tried per component for Type2
-constexpr int kMidBranches = 2;            // IK branches of an intermediate node tried
+constexpr int kType2PerComponent = 2;      // nearest nodes tried per component for Type2
+constexpr int kMidBranches = 1;            // IK branches of an intermediate node tried
 constexpr int kAnchorDraws = 12;           // grasp (or placement) draws per query state
 constexpr int kAnchorsPerState = 4;        // anchors kept per query state
 constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
-constexpr double kQueryBudget = 1.0;       // s per transit / transfer planning query
+constexpr double kQueryBudget = 0.15;      // s per transit / transfer query while expanding
+constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
 
 bool sameClass(const CgcpConfig& a, const CgcpConfig& b) { return a.grasp == b.grasp && a.placement == b.placement; }
@@ -59,7 +60,7 @@ struct ManipulationPlanner::Impl {
   Stopwatch clock;
   double cgcpTime = 0, connectionTime = 0;
   std::uint64_t transitTransferPaths = 0;
-  int iterations = 0, consecutiveFailures = 0;
+  int iterations = 0, consecutiveFailures = 0, triesForLastNode = 1;
   bool roadmapReady = false, anchorsReady = false;
   std::vector<int> startAnchors, goalAnchors;
   std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
@@ -118,6 +119,7 @@ struct ManipulationPlanner::Impl {
     q.to = b;
     q.object = object;
     q.budgetSeconds = kQueryBudget;
+    q.rrtIterations = kQueryRrtIterations;
     ++transitTransferPaths;
     ConnectionResult r = connection.plan(q, ctx, stop);
     connectionTime += sw.seconds();
@@ -363,6 +365,27 @@ struct ManipulationPlanner::Impl {
     return false;
   }
 
+  // ---- NEW_CONFIG (§5.3.1) --------------------------------------------------------------
+  // Uniform draws as in the paper, or, with probability local_sampling, draws whose grasp and
+  // placement parameters perturb those of a random node: narrow CG∩CP regions (a bar grasped
+  // through a passage) then get samples at a rate uniform draws cannot give them.
+  std::vector<CgcpConfig> newConfig() {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    if (graph.nodes().empty() || unit(rng) >= settings.localSampling) return sampler.sample(ctx, rng);
+    const auto& base = graph.nodes()[std::uniform_int_distribution<std::size_t>(0, graph.nodes().size() - 1)(rng)].config;
+    auto perturb = [&](const VirtualChain& chain, const VectorX& p) {
+      VectorX out = p;
+      for (int i = 0; i < chain.dimension(); ++i) {
+        const double range = chain.joints[i].upper - chain.joints[i].lower;
+        out[i] += std::normal_distribution<double>(0.0, settings.localSamplingScale * range)(rng);
+      }
+      return chain.clamp(out);
+    };
+    const VectorX qg = perturb(scene->grasps[base.grasp].chain, base.qGrasp);
+    const VectorX qp = perturb(scene->placements[base.placement].chain, base.qPlace);
+    return sampler.close(base.grasp, qg, base.placement, qp, ctx, rng);
+  }
+
   // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------
   ExpansionEvent expand() {
     ExpansionEvent ev;
@@ -372,7 +395,7 @@ struct ManipulationPlanner::Impl {
     std::vector<CgcpConfig> draws;
     {
       const Stopwatch sw;
-      for (int k = 0; k < kNewConfigDraws && draws.empty() && !stop(); ++k) draws = sampler.sample(ctx, rng);
+      for (int k = 0; k < kNewConfigDraws && draws.empty() && !stop(); ++k) draws = newConfig();
       cgcpTime += sw.seconds();
     }
     auto finish = [&](ExpansionEvent::Outcome o) {
@@ -389,8 +412,11 @@ struct ManipulationPlanner::Impl {
     }
     const CgcpConfig q = draws[std::uniform_int_distribution<std::size_t>(0, draws.size() - 1)(rng)];
     ev.sample = q;
-    // ADJACENCY_CHOICE: Prob(Type1) = alpha (1 - cov), cov = 1 - 1/M after M consecutive failures.
-    const double cov = consecutiveFailures > 0 ? 1.0 - 1.0 / consecutiveFailures : 0.0;
+    // ADJACENCY_CHOICE: Prob(Type1) = alpha (1 - cov). Visibility-PRM's coverage estimate: when
+    // the last node took M tries to add, about 1/M of the space is still unseen; the running
+    // streak of failures counts as M once it is longer.
+    const int tries = std::max(triesForLastNode, consecutiveFailures + 1);
+    const double cov = 1.0 - 1.0 / tries;
     const double pType1 = settings.alpha * (1.0 - cov);
     ev.adjacency = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < pType1 ? Adjacency::Type1 : Adjacency::Type2;
     // TEST_CONNECTIONS and the visibility rule.
@@ -406,6 +432,7 @@ struct ManipulationPlanner::Impl {
     for (const auto& e : links) ev.mergedComponents.push_back(graph.component(e.b));
     const bool connector = !links.empty();
     ev.node = addNode(q, connector ? MgNode::Role::Connector : MgNode::Role::Guard, links);
+    triesForLastNode = consecutiveFailures + 1;
     consecutiveFailures = 0;
     return finish(connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
   }

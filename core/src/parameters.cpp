@@ -39,6 +39,12 @@ const std::vector<ParameterDecl>& plannerParameters() {
       {"ik_branches", K::Integer, 1, 1000, "distinct IK branches kept per closed-chain (CG∩CP) sample",
        [](const PlannerSettings& s) { return double(s.ikBranches); },
        [](PlannerSettings& s, double v) { s.ikBranches = int(v); }},
+      {"local_sampling", K::Real, 0.0, 1.0,
+       "share of NEW_CONFIG draws taken near a random graph node instead of uniformly (0 = the paper's uniform draws)",
+       [](const PlannerSettings& s) { return s.localSampling; }, [](PlannerSettings& s, double v) { s.localSampling = v; }},
+      {"local_sampling_scale", K::Real, 0.0, 1.0, "spread of those draws, as a fraction of each parameter's range",
+       [](const PlannerSettings& s) { return s.localSamplingScale; },
+       [](PlannerSettings& s, double v) { s.localSamplingScale = v; }},
   };
   return table;
 }

@@ -261,6 +261,13 @@ void RobotModel::addPlanarBase(double xmin, double xmax, double ymin, double yma
   finalize();
 }
 
+void RobotModel::setBounds(int variable, double lower, double upper) {
+  Variable& v = variables_.at(static_cast<std::size_t>(variable));
+  v.lower = lower;
+  v.upper = upper;
+  v.continuous = false;
+}
+
 void RobotModel::finalize() {
   variables_.clear();
   for (std::size_t ji = 0; ji < joints_.size(); ++ji) {

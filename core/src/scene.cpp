@@ -409,7 +409,7 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
   // Robot.
   const YAML::Node rn = r.required(root, "", "robot");
   r.checkKeys(rn, "robot", {"urdf", "srdf", "base", "planar_base", "end_effector", "tool", "gripper_links",
-                            "passive_joints", "disable_collisions"});
+                            "passive_joints", "disable_collisions", "joint_limits"});
   const std::string urdfKey = r.string(r.required(rn, "robot", "urdf"), "robot.urdf");
   RobotLoadOptions ro;
   ro.resolver = resolver;
@@ -429,6 +429,22 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
     Eigen::Vector2d x = r.range(r.required(pb, "robot.planar_base", "x"), "robot.planar_base.x");
     Eigen::Vector2d y = r.range(r.required(pb, "robot.planar_base", "y"), "robot.planar_base.y");
     s.robot.addPlanarBase(x[0], x[1], y[0], y[1]);
+  }
+  if (rn["joint_limits"]) {
+    // Task limits narrow the URDF's: keep an arm on the IK branches the task needs.
+    const YAML::Node jl = rn["joint_limits"];
+    if (!jl.IsMap()) r.fail(jl, "robot.joint_limits", "expected a mapping joint: [lower, upper]");
+    for (const auto& kv : jl) {
+      const std::string name = kv.first.as<std::string>();
+      const std::string key = "robot.joint_limits." + name;
+      const int v = s.robot.variableIndex(name);
+      if (v < 0) r.fail(kv.first, key, "unknown joint variable '" + name + "' in " + urdfPath);
+      const Eigen::Vector2d range = r.range(kv.second, key);
+      const Variable& var = s.robot.variables()[v];
+      if (!var.continuous && (range[0] < var.lower - 1e-9 || range[1] > var.upper + 1e-9))
+        r.fail(kv.second, key, "outside the URDF limits [" + Reader::fmt(var.lower) + ", " + Reader::fmt(var.upper) + "]");
+      s.robot.setBounds(v, range[0], range[1]);
+    }
   }
   s.robotBase = r.pose(rn["base"], "robot.base");
   const std::string ee = r.string(r.required(rn, "robot", "end_effector"), "robot.end_effector");

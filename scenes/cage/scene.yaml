@@ -6,6 +6,12 @@ robot:
   base: {xyz: [0, 0, 0]}
   end_effector: tcp
   gripper_links: [left_finger, right_finger]
+  # Elbow and wrist on one side: one IK branch for grasps from above, so CG∩CP is not cut
+  # into one sheet per branch.
+  joint_limits:
+    shoulder_lift_joint: [-pi, 0]
+    elbow_joint: [-pi, 0]
+    wrist_2_joint: [0.1, 3.04]
 
 obstacles:
   - name: floor
@@ -15,32 +21,32 @@ obstacles:
   # Its +y end is open, but the roof hides the bar's ends from the gripper.
   - name: cage
     shapes:
-      - {type: box, size: [0.02, 0.62, 0.065], pose: {xyz: [0.39, 0, 0.0325]}, color: [0.75, 0.45, 0.20]}
-      - {type: box, size: [0.02, 0.62, 0.065], pose: {xyz: [0.51, 0, 0.0325]}, color: [0.75, 0.45, 0.20]}
-      - {type: box, size: [0.14, 0.02, 0.095], pose: {xyz: [0.45, -0.30, 0.0475]}, color: [0.75, 0.45, 0.20]}
-      - {type: box, size: [0.18, 0.26, 0.02], pose: {xyz: [0.45, -0.18, 0.085]}, color: [0.85, 0.55, 0.25, 0.9]}
-      - {type: box, size: [0.18, 0.26, 0.02], pose: {xyz: [0.45, 0.18, 0.085]}, color: [0.85, 0.55, 0.25, 0.9]}
+      - {type: box, size: [0.02, 0.50, 0.065], pose: {xyz: [0.39, -0.01, 0.0325]}, color: [0.75, 0.45, 0.20]}
+      - {type: box, size: [0.02, 0.50, 0.065], pose: {xyz: [0.51, -0.01, 0.0325]}, color: [0.75, 0.45, 0.20]}
+      - {type: box, size: [0.14, 0.02, 0.095], pose: {xyz: [0.45, -0.25, 0.0475]}, color: [0.75, 0.45, 0.20]}
+      - {type: box, size: [0.18, 0.20, 0.02], pose: {xyz: [0.45, -0.16, 0.085]}, color: [0.85, 0.55, 0.25, 0.9]}
+      - {type: box, size: [0.18, 0.18, 0.02], pose: {xyz: [0.45, 0.15, 0.085]}, color: [0.85, 0.55, 0.25, 0.9]}
   # The long static obstacle separating the two halves of the workspace.
   - name: long_wall
-    pose: {xyz: [0, -0.50, 0.10]}
-    shape: {type: box, size: [1.8, 0.04, 0.20], color: [0.55, 0.60, 0.65]}
+    pose: {xyz: [0, -0.42, 0.06]}
+    shape: {type: box, size: [1.8, 0.04, 0.12], color: [0.55, 0.60, 0.65]}
 
 object:
   name: bar
-  shape: {type: box, size: [0.50, 0.04, 0.04], color: [0.90, 0.20, 0.15]}
+  shape: {type: box, size: [0.40, 0.04, 0.04], color: [0.90, 0.20, 0.15]}
 
 grasps:
   # The jaws close across the bar's width; the grasp slides along the bar (one parameter).
   - name: along_bar
     joints:
-      - {name: s, type: translation, axis: [1, 0, 0], range: [-0.23, 0.23]}
+      - {name: s, type: translation, axis: [1, 0, 0], range: [-0.18, 0.18]}
     frame: {rpy: [0, pi, 0]}
 
 placements:
   # The floor is the one placement domain: the bar lies flat, anywhere, at any heading.
   - name: floor
     support: floor
-    surface: {pose: {xyz: [0, 0, 0.01]}, size: [1.8, 1.8]}
+    surface: {pose: {xyz: [0, 0, 0.01]}, size: [1.6, 1.6]}
     joints:
       - {name: x, type: translation, axis: [1, 0, 0]}
       - {name: y, type: translation, axis: [0, 1, 0]}
@@ -48,11 +54,11 @@ placements:
     frame: {xyz: [0, 0, 0.02]}
 
 start:
-  robot: [0, -1.5708, 0, -1.5708, 0, 0]
-  placement: {domain: floor, params: [0.45, 0.0, 1.5708]}
+  robot: [0, -1.5708, 0, -1.5708, 1.5708, 0]
+  placement: {domain: floor, params: [0.45, -0.02, 1.5708]}
 goal:
-  robot: [0, -1.5708, 0, -1.5708, 0, 0]
-  placement: {domain: floor, params: [0.0, -0.68, 0.0]}
+  robot: [0, -1.5708, 0, -1.5708, 1.5708, 0]
+  placement: {domain: floor, params: [0.0, -0.62, 0.0]}
 
 planner:
   alpha: 0.9
@@ -60,3 +66,5 @@ planner:
   seed: 1
   step_size: 0.01
   time_limit: 60
+  ik_branches: 2
+  ik_restarts: 20

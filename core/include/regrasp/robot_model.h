@@ -72,6 +72,8 @@ public:
   static RobotModel fromUrdfString(const std::string& xml, const std::string& sourceName,
                                    const RobotLoadOptions& options);
 
+  /// Narrows a variable's range (a task's joint limits); a continuous joint becomes bounded.
+  void setBounds(int variable, double lower, double upper);
   /// Mounts the root link on a planar joint (x, y, yaw) with the given bounds; for mobile bases.
   void addPlanarBase(double xmin, double xmax, double ymin, double ymax);
 
