@@ -35,7 +35,8 @@ TEST(CliInfo, InvalidStartExitsOne) {
   std::string text = readFile(sourcePath("scenes/cage/scene.yaml"));
   text.replace(text.find("../../resources/"), 16, sourcePath("resources/"));
   // The bar placed through the long wall.
-  text.replace(text.find("params: [0.45, -0.02, 1.5708]"), 27, "params: [0.0, -0.42, 0.0]");
+  const std::string startParams = "params: [0.45, -0.02, 1.5708]";
+  text.replace(text.find(startParams), startParams.size(), "params: [0.0, -0.42, 0.0]");
   std::string out;
   EXPECT_EQ(runCli({"info", writeTemp("invalid_start.yaml", text)}, &out), 1);
   EXPECT_NE(out.find("INVALID: in collision: object bar vs obstacle long_wall"), std::string::npos) << out;

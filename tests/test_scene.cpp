@@ -114,10 +114,10 @@ TEST(Scene, NaNIsRejected) {
 }
 
 TEST(Scene, WrongStartSizeAndUnknownDomain) {
-  LoadError a = loadError("size.yaml", replaced(cageText(), "robot: [0, -1.5708, 0, -1.5708, 0, 0]\n  placement: {domain: floor, params: [0.45",
+  LoadError a = loadError("size.yaml", replaced(cageText(), "robot: [0, -1.5708, 0, -1.5708, 1.5708, 0]\n  placement: {domain: floor, params: [0.45",
                                                 "robot: [0, -1.5708, 0]\n  placement: {domain: floor, params: [0.45"));
   EXPECT_NE(a.reason().find("expected 6 joint values"), std::string::npos) << a.what();
-  LoadError b = loadError("domain.yaml", replaced(cageText(), "placement: {domain: floor, params: [0.0, -0.68", "placement: {domain: table, params: [0.0, -0.68"));
+  LoadError b = loadError("domain.yaml", replaced(cageText(), "placement: {domain: floor, params: [0.0, -0.62", "placement: {domain: table, params: [0.0, -0.62"));
   EXPECT_NE(b.reason().find("unknown placement domain 'table'"), std::string::npos) << b.what();
 }
 

@@ -441,9 +441,11 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
       if (v < 0) r.fail(kv.first, key, "unknown joint variable '" + name + "' in " + urdfPath);
       const Eigen::Vector2d range = r.range(kv.second, key);
       const Variable& var = s.robot.variables()[v];
-      if (!var.continuous && (range[0] < var.lower - 1e-9 || range[1] > var.upper + 1e-9))
-        r.fail(kv.second, key, "outside the URDF limits [" + Reader::fmt(var.lower) + ", " + Reader::fmt(var.upper) + "]");
-      s.robot.setBounds(v, range[0], range[1]);
+      const double lo = var.continuous ? range[0] : std::max(range[0], var.lower);
+      const double hi = var.continuous ? range[1] : std::min(range[1], var.upper);
+      if (!(lo <= hi))
+        r.fail(kv.second, key, "does not overlap the URDF limits [" + Reader::fmt(var.lower) + ", " + Reader::fmt(var.upper) + "]");
+      s.robot.setBounds(v, lo, hi);
     }
   }
   s.robotBase = r.pose(rn["base"], "robot.base");
