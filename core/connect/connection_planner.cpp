@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 #include <string>
 
 #include "regrasp/connect/validity.h"
+#include "regrasp/kinematics.h"
 
 namespace regrasp {
 
@@ -24,41 +26,46 @@ const char* toString(ConnectionStatus s) {
 
 namespace {
 
-// A blocked edge costs kBlockedFactor times its length plus kBlockedExtra mean edge lengths:
-// checking a detour edge against the object is far cheaper (object pairs only) than an
-// RRT-Connect repair (full checks), so the search prefers detours it has not yet refuted and
-// repairs only where the object leaves it no way round.
-constexpr double kBlockedFactor = 5.0;
-constexpr double kBlockedExtra = 2.0;
+// Search costs are predicted collision-checking work, in full checks: an edge of n states
+// costs n times the price of a state still to check plus kTraversal per state (so that among
+// equally cheap routes the shorter wins). A query edge (a new motion) needs full checks; a
+// roadmap edge needs object checks only (measured on the Cage: 0.79 us placed, 1.46 us held,
+// against 2.3 and 3.4 us for a full check), or none when its swept boxes miss a resting object.
+// A blocked edge is priced as an RRT-Connect repair: kBlockedFactor full checks per state plus
+// kRepairChecks, so the search tries detours it has not refuted before it repairs.
+constexpr double kTraversal = 0.5;
+constexpr double kPricePlaced = 0.35;
+constexpr double kPriceHeld = 0.45;
+constexpr double kBlockedFactor = 3.0;
+constexpr double kRepairChecks = 300.0;
 
 enum class NodeLabel : signed char { Unknown, Valid, Invalid };
 enum class EdgeLabel : signed char { Unknown, Free, Blocked, Unrepairable };
-enum class CarryCheck : signed char { Unknown, Valid, Invalid };
 
-/// Lever arms as metric weights: a joint-space distance then approximates how far the robot's
-/// points travel, so nearest neighbours are near in the workspace too.
+/// Lever arms with a carried object as metric weights: a joint-space distance then tracks how
+/// far the robot and a held object travel, i.e. how many states a transfer check visits, so
+/// roadmap neighbours are cheap to move between even when carrying (transit edges are mostly
+/// labelled from their swept boxes alone).
 VectorX roadmapWeights(const MotionMetric& motion) {
-  VectorX w = motion.leverArms(false);
+  VectorX w = motion.leverArms(true);
   const double floor = std::max(1e-3, 0.01 * w.maxCoeff());
   for (int i = 0; i < w.size(); ++i) w[i] = std::max(w[i], floor);
   return w;
 }
 
-/// States a + (i / n)(b - a), 0 < i < n, valid under `scope` (the states segmentValid visits for
-/// the same n), checked in bisection order.
-bool interiorStatesValid(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n,
-                         const ObjectState& object, CheckScope scope) {
-  const RobotModel& model = ctx.scene().robot;
+/// Interior state indices of an n-step segment in segmentValid's bisection order.
+std::vector<int> bisectionOrder(int n) {
+  std::vector<int> order;
   std::vector<std::pair<int, int>> intervals{{0, n}};
   for (std::size_t k = 0; k < intervals.size(); ++k) {
     const auto [lo, hi] = intervals[k];
     if (hi - lo < 2) continue;
     const int mid = (lo + hi) / 2;
-    if (!stateValid(ctx, model.interpolate(a, b, static_cast<double>(mid) / n), object, scope)) return false;
+    order.push_back(mid);
     intervals.emplace_back(lo, mid);
     intervals.emplace_back(mid, hi);
   }
-  return true;
+  return order;
 }
 
 }  // namespace
@@ -66,7 +73,8 @@ bool interiorStatesValid(CollisionContext& ctx, const VectorX& a, const VectorX&
 struct ConnectionPlanner::Impl {
   Impl(const CollisionWorld& w, const PlannerSettings& s, std::uint64_t seed)
       : world(w), settings(s), seed(seed), motion(w.scene()),
-        metric(w.scene().robot, roadmapWeights(motion)), roadmap(metric), rng(seed ^ 0x9e3779b97f4a7c15ULL) {}
+        metric(w.scene().robot, roadmapWeights(motion)),
+        roadmap(metric, static_cast<int>(w.linkBodies.size())), rng(seed ^ 0x9e3779b97f4a7c15ULL) {}
 
   const CollisionWorld& world;
   PlannerSettings settings;
@@ -78,30 +86,49 @@ struct ConnectionPlanner::Impl {
   ConnectionStats stats;
   std::mt19937_64 rng;
   std::string cacheFile;
-  double meanEdgeLength = 0.0;
-  // Robot-only validity of each roadmap edge at the carrying resolution: a static fact, found
-  // lazily by the first transfer query that wants the edge, then kept.
-  std::vector<CarryCheck> carry;
+  std::vector<int> stepsTransit, stepsCarry;  // per roadmap edge: states at each resolution
 
   // ---- per query ----
   struct QueryEdge {
     int a, b;
     double length;
+    int steps;  // at this query's resolution
   };
   const ConnectionQuery* query = nullptr;
   CollisionContext* ctx = nullptr;
-  VectorX from, to;
+  KinematicsData kin{world.scene().robot};
+  // Query vertices after the roadmap nodes: start, goal, and the escape configurations of
+  // each (absent ones have no edges).
+  static constexpr int kQueryVertices = 4;
+  std::vector<VectorX> queryVertices;
   std::vector<QueryEdge> queryEdges;                        // edge id = roadmap.edgeCount() + k
   std::vector<std::vector<std::pair<int, int>>> extraAdj;   // query edges by node (size N + 2)
   std::vector<int> touched;                                 // nodes with query edges
   std::vector<NodeLabel> nodeLabel;
   std::vector<EdgeLabel> edgeLabel;
+  /// Bisection progress of an edge whose label is still being established.
+  struct Progress {
+    std::vector<int> order;  // interior state indices, bisection order
+    std::size_t next = 0;    // states order[0, next) passed
+    int steps = 0;
+    CheckScope scope = CheckScope::ObjectOnly;
+  };
+  std::vector<Progress> progress;  // by edge, for edges in edgeLabel that started checking
+  std::vector<int> progressOf;     // edge -> index into progress, -1 none
+  Eigen::AlignedBox3d objectBox;   // of a resting object (transit); empty otherwise
+  bool cullByBoxes = false;
+  std::vector<signed char> culledOf;  // per roadmap edge: -1 not yet known, else its swept boxes miss
+  std::vector<double> heuristicOf;    // per vertex, -1 until computed
+  VectorX arms;                       // lever arms of this query's resolution
+  std::vector<char> continuous;
   ConnectionResult result;
 
   int startNode() const { return roadmap.nodeCount(); }
   int goalNode() const { return roadmap.nodeCount() + 1; }
+  int escapeNode(int end) const { return roadmap.nodeCount() + 2 + (end == goalNode() ? 1 : 0); }
+  int vertexCount() const { return roadmap.nodeCount() + kQueryVertices; }
   const VectorX& vertex(int v) const {
-    return v < roadmap.nodeCount() ? roadmap.node(v) : (v == startNode() ? from : to);
+    return v < roadmap.nodeCount() ? roadmap.node(v) : queryVertices[v - roadmap.nodeCount()];
   }
   bool isQueryEdge(int e) const { return e >= roadmap.edgeCount(); }
   std::pair<int, int> ends(int e) const {
@@ -115,7 +142,10 @@ struct ConnectionPlanner::Impl {
 
   void addQueryEdge(int a, int b) {
     const int id = roadmap.edgeCount() + static_cast<int>(queryEdges.size());
-    queryEdges.push_back({a, b, metric.distance(vertex(a), vertex(b))});
+    queryEdges.push_back({a, b, metric.distance(vertex(a), vertex(b)),
+                          segmentSteps(motion, vertex(a), vertex(b), query->object, settings.stepSize)});
+    edgeLabel.push_back(EdgeLabel::Unknown);
+    progressOf.push_back(-1);
     for (int v : {a, b}) {
       if (extraAdj[v].empty()) touched.push_back(v);
       extraAdj[v].emplace_back(v == a ? b : a, id);
@@ -126,19 +156,62 @@ struct ConnectionPlanner::Impl {
     for (int v : touched) extraAdj[v].clear();
     touched.clear();
     queryEdges.clear();
-    extraAdj.resize(roadmap.nodeCount() + 2);
-    nodeLabel.assign(roadmap.nodeCount() + 2, NodeLabel::Unknown);
+    extraAdj.resize(vertexCount());
+    nodeLabel.assign(vertexCount(), NodeLabel::Unknown);
     edgeLabel.assign(roadmap.edgeCount(), EdgeLabel::Unknown);
+    progress.clear();
+    progressOf.assign(roadmap.edgeCount(), -1);
+    culledOf.assign(roadmap.edgeCount(), -1);
+    heuristicOf.assign(vertexCount(), -1.0);
+    arms = motion.leverArms(query->object.kind == ObjectState::Kind::Grasped);
+    continuous.resize(arms.size());
+    for (int i = 0; i < arms.size(); ++i) continuous[i] = world.scene().robot.variables()[i].continuous;
+    cullByBoxes = query->object.kind == ObjectState::Kind::Placed && roadmap.bodies() > 0;
+    objectBox = cullByBoxes ? objectAabb(world, query->object.pose) : Eigen::AlignedBox3d();
   }
 
-  // Start and goal are linked to their k nearest roadmap nodes and to each other; the links
-  // are checked only when the search wants them, like every other edge.
+  /// The configuration `escapeDistance` away from q that leaves the object: the tool backed
+  /// out along its own -z (approach) axis when the object rests (the query ends are grasps of
+  /// it), lifted along world +z when it is held (it rests on a support at the ends). IK is
+  /// continued from q, so it stays on q's branch; nullopt when it does not converge.
+  std::optional<VectorX> escape(const VectorX& q) {
+    const ObjectState& object = query->object;
+    if (query->escapeDistance <= 0.0 || object.kind == ObjectState::Kind::Absent) return std::nullopt;
+    const Scene& s = world.scene();
+    forwardKinematics(s.robot, s.robotBase, q, kin);
+    const Pose tool = kin.linkPoses[s.endEffector] * s.tool;
+    IkRequest request;
+    request.link = s.endEffector;
+    request.tip = s.tool;
+    request.target = object.kind == ObjectState::Kind::Placed
+                         ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
+                         : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    request.maxIterations = 50;
+    request.tolerance = 1e-6;
+    VectorX out = q;
+    if (!solveIkLocal(s.robot, s.robotBase, request, out, kin) || !s.robot.withinBounds(out)) return std::nullopt;
+    return out;
+  }
+
+  // Start and goal, and their escape configurations, are linked to their k nearest roadmap
+  // nodes and to each other; the links are checked only when the search wants them, like
+  // every other edge.
   void connectQuery() {
     const int k = std::max(1, settings.staticRoadmapNeighbors);
-    for (int v : {startNode(), goalNode()})
-      for (const auto& [d, n] : roadmap.index().kNearest(vertex(v), k)) addQueryEdge(v, n);
+    for (int end : {startNode(), goalNode()}) {
+      for (const auto& [d, n] : roadmap.index().kNearest(vertex(end), k)) addQueryEdge(end, n);
+      const int e = escapeNode(end);
+      if (auto q = escape(vertex(end))) {
+        queryVertices[e - roadmap.nodeCount()] = *q;
+        addQueryEdge(end, e);
+        for (const auto& [d, n] : roadmap.index().kNearest(*q, k)) addQueryEdge(e, n);
+      } else {
+        nodeLabel[e] = NodeLabel::Invalid;
+      }
+    }
     addQueryEdge(startNode(), goalNode());
-    edgeLabel.resize(roadmap.edgeCount() + queryEdges.size(), EdgeLabel::Unknown);
+    if (nodeLabel[escapeNode(startNode())] != NodeLabel::Invalid && nodeLabel[escapeNode(goalNode())] != NodeLabel::Invalid)
+      addQueryEdge(escapeNode(startNode()), escapeNode(goalNode()));
   }
 
   bool blocked(int e) const {
@@ -146,31 +219,71 @@ struct ConnectionPlanner::Impl {
     return edgeLabel[e] == EdgeLabel::Blocked || nodeLabel[a] == NodeLabel::Invalid ||
            nodeLabel[b] == NodeLabel::Invalid;
   }
-  double cost(int e) const {
-    if (edgeLabel[e] == EdgeLabel::Unrepairable) return std::numeric_limits<double>::infinity();
-    return blocked(e) ? kBlockedFactor * length(e) + kBlockedExtra * meanEdgeLength : length(e);
+  int steps(int e) const {
+    if (isQueryEdge(e)) return queryEdges[e - roadmap.edgeCount()].steps;
+    return query->object.kind == ObjectState::Kind::Grasped ? stepsCarry[e] : stepsTransit[e];
+  }
+  /// Price of checking one more state of unknown edge e (0 when no check will be needed).
+  double price(int e) {
+    if (isQueryEdge(e)) return 1.0;
+    switch (query->object.kind) {
+      case ObjectState::Kind::Absent: return 0.0;
+      case ObjectState::Kind::Placed: return cullByBoxes && culled(e) ? 0.0 : kPricePlaced;
+      case ObjectState::Kind::Grasped: return kPriceHeld;
+    }
+    return 1.0;
+  }
+  double cost(int e) {
+    const EdgeLabel l = edgeLabel[e];
+    if (l == EdgeLabel::Unrepairable) return std::numeric_limits<double>::infinity();
+    const double n = steps(e);
+    if (blocked(e) || (!isQueryEdge(e) && query->object.kind == ObjectState::Kind::Grasped && !roadmap.edge(e).carryValid))
+      return kBlockedFactor * n + kRepairChecks;
+    if (l == EdgeLabel::Free) return kTraversal * n;
+    double left = n;  // states still to check
+    if (progressOf[e] >= 0) {
+      const Progress& p = progress[progressOf[e]];
+      left = static_cast<double>(p.order.size() - p.next);
+    }
+    return kTraversal * n + price(e) * left;
+  }
+  /// Admissible A* heuristic: kTraversal per state of the fewest states any path to the goal
+  /// can have (displacement bounds obey the triangle inequality). Cached per query.
+  double heuristic(int v) {
+    double& h = heuristicOf[v];
+    if (h < 0.0) {
+      const VectorX& a = vertex(v);
+      const VectorX& b = vertex(goalNode());
+      double bound = 0.0;  // MotionMetric::displacementBound without allocating
+      for (int i = 0; i < a.size(); ++i) {
+        double d = std::abs(b[i] - a[i]);
+        if (continuous[i]) d = std::min(std::fmod(d, 2.0 * kPi), 2.0 * kPi - std::fmod(d, 2.0 * kPi));
+        bound += d * arms[i];
+      }
+      h = kTraversal * bound / settings.stepSize;
+    }
+    return h;
   }
 
   /// A* from start to goal over labelled costs (unknown labels count as free: lazy labelling).
   /// Fills vertices and edges of the cheapest path; false when none exists.
   bool search(std::vector<int>& vertices, std::vector<int>& edges) {
     ++result.searches;
-    const int n = roadmap.nodeCount() + 2;
+    const int n = vertexCount();
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> g(n, inf);
     std::vector<int> parentEdge(n, -1);
     std::vector<char> closed(n, 0);
-    const VectorX& goal = vertex(goalNode());
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
     g[startNode()] = 0.0;
-    open.emplace(metric.distance(vertex(startNode()), goal), startNode());
+    open.emplace(heuristic(startNode()), startNode());
     auto relax = [&](int u, int v, int e) {
       const double c = cost(e);
       if (c == inf || g[u] + c >= g[v]) return;
       g[v] = g[u] + c;
       parentEdge[v] = e;
-      open.emplace(g[v] + metric.distance(vertex(v), goal), v);
+      open.emplace(g[v] + heuristic(v), v);
     };
     while (!open.empty()) {
       const int u = open.top().second;
@@ -198,61 +311,103 @@ struct ConnectionPlanner::Impl {
     return true;
   }
 
+  /// True when some link-body box (of a node, or swept along an edge) reaches the resting object.
+  bool mayTouchObject(const Eigen::AlignedBox3d* boxes) const {
+    for (int i = 0; i < roadmap.bodies(); ++i)
+      if (boxes[i].intersects(objectBox)) return true;
+    return false;
+  }
+
+  /// Roadmap edge e's swept boxes miss the resting object (cached per query).
+  bool culled(int e) {
+    signed char& c = culledOf[e];
+    if (c < 0) c = mayTouchObject(roadmap.edgeSweep(e)) ? 0 : 1;
+    return c == 1;
+  }
+
   bool nodeValid(int v) {
     NodeLabel& l = nodeLabel[v];
-    if (l == NodeLabel::Unknown)
-      l = ctx->objectValid(roadmap.node(v), query->object) ? NodeLabel::Valid : NodeLabel::Invalid;
+    if (l == NodeLabel::Unknown) {
+      bool free;
+      if (v >= roadmap.nodeCount())
+        free = ctx->valid(vertex(v), query->object);  // an escape configuration: all pairs
+      else
+        free = (cullByBoxes && !mayTouchObject(roadmap.nodeBoxes(v))) || ctx->objectValid(roadmap.node(v), query->object);
+      l = free ? NodeLabel::Valid : NodeLabel::Invalid;
+    }
     return l == NodeLabel::Valid;
   }
 
-  /// Labels edge e (its end nodes known valid) for the current object state.
-  bool edgeFree(int e) {
-    EdgeLabel& l = edgeLabel[e];
-    if (l != EdgeLabel::Unknown) return l == EdgeLabel::Free;
+  void settle(int e, bool free) {
+    edgeLabel[e] = free ? EdgeLabel::Free : EdgeLabel::Blocked;
     ++result.edgesLabelled;
+    if (!free) ++result.blockedEdges;
+  }
+
+  /// Starts labelling edge e (ends known valid): settles it at once when it can (no object,
+  /// swept boxes clear of a resting object, or robot-invalid at the carrying resolution), else
+  /// prepares its bisection over the states segmentValid would visit.
+  void beginEdge(int e) {
     const auto [a, b] = ends(e);
     const VectorX &qa = vertex(a), &qb = vertex(b);
     const ObjectState& object = query->object;
-    SegmentCheck check;
-    check.step = settings.stepSize;
-    bool ok = true;
+    Progress p;
     if (isQueryEdge(e)) {
-      check.scope = CheckScope::Full;  // new motion: robot and object
-      ok = segmentValid(*ctx, motion, qa, qb, object, check);
-    } else if (object.kind != ObjectState::Kind::Absent) {
-      if (object.kind == ObjectState::Kind::Grasped) {
-        // The carried object moves farther than the robot, so a transfer checks more states
-        // than the roadmap build did; the robot must be valid at those states as well.
-        const int nCarry = segmentSteps(motion, qa, qb, object, settings.stepSize);
-        const int nRobot = motion.steps(qa, qb, settings.stepSize, false);
-        if (nCarry != nRobot) {
-          if (carry[e] == CarryCheck::Unknown)
-            carry[e] = interiorStatesValid(*ctx, qa, qb, nCarry, object, CheckScope::RobotOnly) ? CarryCheck::Valid
-                                                                                                 : CarryCheck::Invalid;
-          ok = carry[e] == CarryCheck::Valid;
-        }
+      p.scope = CheckScope::Full;  // a new motion: robot and object
+    } else {
+      if (object.kind == ObjectState::Kind::Absent) return settle(e, true);
+      if (object.kind == ObjectState::Kind::Grasped && !roadmap.edge(e).carryValid) return settle(e, false);
+      if (cullByBoxes && culled(e)) {
+        ++result.edgesCulled;
+        return settle(e, true);
       }
-      check.scope = CheckScope::ObjectOnly;
-      ok = ok && segmentValid(*ctx, motion, qa, qb, object, check);
+      p.scope = CheckScope::ObjectOnly;
     }
-    l = ok ? EdgeLabel::Free : EdgeLabel::Blocked;
-    if (!ok) ++result.blockedEdges;
-    return ok;
+    p.steps = segmentSteps(motion, qa, qb, object, settings.stepSize);
+    p.order = bisectionOrder(p.steps);
+    progressOf[e] = static_cast<int>(progress.size());
+    progress.push_back(std::move(p));
   }
 
-  /// Checks the unknown labels along a path, ends first (the object sits near the start and
-  /// goal of transit and transfer queries). Returns false as soon as one is found blocked.
+  /// Checks up to `count` more states of edge e; settles it when one fails or none is left.
+  void advanceEdge(int e, std::size_t count) {
+    Progress& p = progress[progressOf[e]];
+    const auto [a, b] = ends(e);
+    const VectorX &qa = vertex(a), &qb = vertex(b);
+    const RobotModel& model = world.scene().robot;
+    for (std::size_t k = 0; k < count && p.next < p.order.size(); ++k, ++p.next) {
+      const VectorX q = model.interpolate(qa, qb, static_cast<double>(p.order[p.next]) / p.steps);
+      if (!stateValid(*ctx, q, query->object, p.scope)) return settle(e, false);
+    }
+    if (p.next == p.order.size()) settle(e, true);
+  }
+
+  /// Labels what is unknown along a path: its nodes, then its edges coarse to fine together
+  /// (the first states of every edge before the next ones of any), so that an edge blocked
+  /// anywhere is found before the others are checked in full. Returns false as soon as a node
+  /// or an edge turns out blocked.
   bool labelPath(const std::vector<int>& vertices, const std::vector<int>& edges) {
     const int k = static_cast<int>(edges.size());
     for (int i = 1; i < k; ++i) {
-      const int v = vertices[(i % 2) ? (i + 1) / 2 : k - i / 2];
+      const int v = vertices[(i % 2) ? (i + 1) / 2 : k - i / 2];  // from both ends inwards
       if (nodeLabel[v] == NodeLabel::Unknown && !nodeValid(v)) return false;
     }
+    std::vector<int> pending;
     for (int i = 0; i < k; ++i) {
       const int e = edges[(i % 2) ? k - 1 - i / 2 : i / 2];
-      const auto [a, b] = ends(e);
-      if (nodeLabel[a] == NodeLabel::Invalid || nodeLabel[b] == NodeLabel::Invalid) continue;
-      if (edgeLabel[e] == EdgeLabel::Unknown && !edgeFree(e)) return false;
+      if (edgeLabel[e] != EdgeLabel::Unknown || blocked(e)) continue;
+      if (progressOf[e] < 0) beginEdge(e);
+      if (edgeLabel[e] == EdgeLabel::Blocked) return false;
+      if (edgeLabel[e] == EdgeLabel::Unknown) pending.push_back(e);
+    }
+    for (std::size_t batch = 1; !pending.empty(); batch *= 2) {
+      std::vector<int> still;
+      for (int e : pending) {
+        advanceEdge(e, batch);
+        if (edgeLabel[e] == EdgeLabel::Blocked) return false;
+        if (edgeLabel[e] == EdgeLabel::Unknown) still.push_back(e);
+      }
+      pending.swap(still);
     }
     return true;
   }
@@ -333,8 +488,10 @@ struct ConnectionPlanner::Impl {
                                   " values");
     query = &q;
     ctx = &context;
-    from = q.from;
-    to = q.to;
+    queryVertices.assign(kQueryVertices, q.from);
+    queryVertices[1] = q.to;
+    const VectorX& from = q.from;
+    const VectorX& to = q.to;
     result = ConnectionResult{};
     const StopCondition stop = outer.withTimeout(q.budgetSeconds);
     ++stats.queries;
@@ -395,7 +552,7 @@ struct ConnectionPlanner::Impl {
     info = StaticRoadmapInfo{};
     if (!cacheFile.empty()) info.cacheFile = cacheFile == "auto" ? staticRoadmapCachePath(scene, key) : cacheFile;
     std::optional<StaticRoadmap> cached;
-    if (!info.cacheFile.empty()) cached = StaticRoadmap::load(info.cacheFile, key, metric);
+    if (!info.cacheFile.empty()) cached = StaticRoadmap::load(info.cacheFile, key, metric, roadmap.bodies());
     if (cached) {
       roadmap = std::move(*cached);
       info.fromCache = true;
@@ -410,10 +567,13 @@ struct ConnectionPlanner::Impl {
         }
       }
     }
-    carry.assign(roadmap.edgeCount(), CarryCheck::Unknown);
-    meanEdgeLength = 0.0;
-    for (int e = 0; e < roadmap.edgeCount(); ++e) meanEdgeLength += roadmap.edge(e).length;
-    if (roadmap.edgeCount() > 0) meanEdgeLength /= roadmap.edgeCount();
+    stepsTransit.resize(roadmap.edgeCount());
+    stepsCarry.resize(roadmap.edgeCount());
+    for (int e = 0; e < roadmap.edgeCount(); ++e) {
+      const VectorX &a = roadmap.node(roadmap.edge(e).a), &b = roadmap.node(roadmap.edge(e).b);
+      stepsTransit[e] = motion.steps(a, b, settings.stepSize, false);
+      stepsCarry[e] = motion.steps(a, b, settings.stepSize, true);
+    }
     info.nodes = roadmap.nodeCount();
     info.edges = roadmap.edgeCount();
     info.components = roadmap.componentCount();

@@ -12,12 +12,16 @@
 
 namespace regrasp {
 
-StaticRoadmap::StaticRoadmap(JointMetric metric) : index_(std::move(metric)) {}
+StaticRoadmap::StaticRoadmap(JointMetric metric, int bodies) : bodies_(bodies), index_(std::move(metric)) {}
 
-int StaticRoadmap::addNode(const VectorX& q) {
+int StaticRoadmap::addNode(const VectorX& q, const std::vector<Eigen::AlignedBox3d>& boxes) {
+  if (static_cast<int>(boxes.size()) != bodies_)
+    throw std::invalid_argument("StaticRoadmap::addNode: " + std::to_string(boxes.size()) + " boxes for " +
+                                std::to_string(bodies_) + " bodies");
   const int id = nodeCount();
   nodes_.push_back(q);
   adjacency_.emplace_back();
+  nodeBoxes_.insert(nodeBoxes_.end(), boxes.begin(), boxes.end());
   index_.add(q, id);
   return id;
 }
@@ -28,14 +32,18 @@ int StaticRoadmap::findEdge(int a, int b) const {
   return -1;
 }
 
-int StaticRoadmap::addEdge(int a, int b) {
+int StaticRoadmap::addEdge(int a, int b, bool carryValid, const std::vector<Eigen::AlignedBox3d>& sweep) {
   if (a < 0 || b < 0 || a >= nodeCount() || b >= nodeCount() || a == b)
     throw std::invalid_argument("StaticRoadmap::addEdge: bad node pair " + std::to_string(a) + "-" + std::to_string(b));
+  if (static_cast<int>(sweep.size()) != bodies_)
+    throw std::invalid_argument("StaticRoadmap::addEdge: " + std::to_string(sweep.size()) + " boxes for " +
+                                std::to_string(bodies_) + " bodies");
   if (int e = findEdge(a, b); e >= 0) return e;
   const int e = edgeCount();
-  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b])});
+  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b]), carryValid});
   adjacency_[a].emplace_back(b, e);
   adjacency_[b].emplace_back(a, e);
+  edgeSweeps_.insert(edgeSweeps_.end(), sweep.begin(), sweep.end());
   return e;
 }
 
@@ -68,7 +76,7 @@ int StaticRoadmap::componentCount() const {
 }
 
 namespace {
-constexpr char kMagic[8] = {'R', 'G', 'S', 'R', 'M', 'A', 'P', '1'};
+constexpr char kMagic[8] = {'R', 'G', 'S', 'R', 'M', 'A', 'P', '2'};
 
 template <typename T>
 void put(std::ofstream& os, const T& v) {
@@ -77,6 +85,17 @@ void put(std::ofstream& os, const T& v) {
 template <typename T>
 bool get(std::ifstream& is, T& v) {
   return static_cast<bool>(is.read(reinterpret_cast<char*>(&v), sizeof(T)));
+}
+void putBox(std::ofstream& os, const Eigen::AlignedBox3d& b) {
+  for (int i = 0; i < 3; ++i) put(os, b.min()[i]);
+  for (int i = 0; i < 3; ++i) put(os, b.max()[i]);
+}
+bool getBox(std::ifstream& is, Eigen::AlignedBox3d& b) {
+  for (int i = 0; i < 3; ++i)
+    if (!get(is, b.min()[i])) return false;
+  for (int i = 0; i < 3; ++i)
+    if (!get(is, b.max()[i])) return false;
+  return true;
 }
 }  // namespace
 
@@ -88,72 +107,151 @@ void StaticRoadmap::save(const std::string& file, std::uint64_t key) const {
     if (!os) throw std::runtime_error("cannot write roadmap cache " + tmp);
     os.write(kMagic, sizeof(kMagic));
     put(os, key);
-    const std::int32_t dof = metric().dimension(), n = nodeCount(), m = edgeCount();
+    const std::int32_t dof = metric().dimension(), n = nodeCount(), m = edgeCount(), bodies = bodies_;
     put(os, dof);
+    put(os, bodies);
     put(os, n);
     put(os, m);
-    for (const VectorX& q : nodes_)
-      for (int i = 0; i < dof; ++i) put(os, q[i]);
-    for (const Edge& e : edges_) {
-      put(os, static_cast<std::int32_t>(e.a));
-      put(os, static_cast<std::int32_t>(e.b));
+    for (int k = 0; k < n; ++k) {
+      for (int i = 0; i < dof; ++i) put(os, nodes_[k][i]);
+      for (int i = 0; i < bodies; ++i) putBox(os, nodeBoxes(k)[i]);
+    }
+    for (int k = 0; k < m; ++k) {
+      put(os, static_cast<std::int32_t>(edges_[k].a));
+      put(os, static_cast<std::int32_t>(edges_[k].b));
+      put(os, static_cast<std::uint8_t>(edges_[k].carryValid));
+      for (int i = 0; i < bodies; ++i) putBox(os, edgeSweep(k)[i]);
     }
     if (!os) throw std::runtime_error("cannot write roadmap cache " + tmp);
   }
   std::filesystem::rename(tmp, file);
 }
 
-std::optional<StaticRoadmap> StaticRoadmap::load(const std::string& file, std::uint64_t key, JointMetric metric) {
+std::optional<StaticRoadmap> StaticRoadmap::load(const std::string& file, std::uint64_t key, JointMetric metric,
+                                                 int bodies) {
   std::ifstream is(file, std::ios::binary);
   if (!is) return std::nullopt;
   char magic[8];
   std::uint64_t storedKey = 0;
-  std::int32_t dof = 0, n = 0, m = 0;
+  std::int32_t dof = 0, storedBodies = 0, n = 0, m = 0;
   if (!is.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) return std::nullopt;
   if (!get(is, storedKey) || storedKey != key) return std::nullopt;
-  if (!get(is, dof) || !get(is, n) || !get(is, m)) return std::nullopt;
-  if (dof != metric.dimension() || n < 0 || m < 0) return std::nullopt;
-  StaticRoadmap roadmap(std::move(metric));
+  if (!get(is, dof) || !get(is, storedBodies) || !get(is, n) || !get(is, m)) return std::nullopt;
+  if (dof != metric.dimension() || storedBodies != bodies || n < 0 || m < 0) return std::nullopt;
+  StaticRoadmap roadmap(std::move(metric), bodies);
   VectorX q(dof);
+  std::vector<Eigen::AlignedBox3d> boxes(bodies);
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < dof; ++i)
       if (!get(is, q[i])) return std::nullopt;
+    for (auto& b : boxes)
+      if (!getBox(is, b)) return std::nullopt;
     if (!q.allFinite()) return std::nullopt;
-    roadmap.addNode(q);
+    roadmap.addNode(q, boxes);
   }
   for (int k = 0; k < m; ++k) {
     std::int32_t a = 0, b = 0;
-    if (!get(is, a) || !get(is, b) || a < 0 || b < 0 || a >= n || b >= n || a == b) return std::nullopt;
-    roadmap.addEdge(a, b);
+    std::uint8_t carry = 0;
+    if (!get(is, a) || !get(is, b) || !get(is, carry) || a < 0 || b < 0 || a >= n || b >= n || a == b)
+      return std::nullopt;
+    for (auto& box : boxes)
+      if (!getBox(is, box)) return std::nullopt;
+    roadmap.addEdge(a, b, carry != 0, boxes);
   }
   roadmap.index_.rebuild();
   return roadmap;
 }
 
+Eigen::AlignedBox3d worldAabb(const Pose& t, const Eigen::AlignedBox3d& local, double margin) {
+  const Vec3 c = t * local.center();
+  const Vec3 h = t.linear().cwiseAbs() * (0.5 * local.sizes()) + Vec3::Constant(margin);
+  return {c - h, c + h};
+}
+
+void linkBodyBoxes(const CollisionWorld& world, const KinematicsData& kin, std::vector<Eigen::AlignedBox3d>& out,
+                   double margin) {
+  for (const auto& b : world.linkBodies) out.push_back(worldAabb(kin.linkPoses[b.owner] * b.origin, b.bounds, margin));
+}
+
+Eigen::AlignedBox3d objectAabb(const CollisionWorld& world, const Pose& objectWorld) {
+  Eigen::AlignedBox3d box;  // empty
+  for (const auto& b : world.objectBodies) box.extend(worldAabb(objectWorld * b.origin, b.bounds));
+  return box;
+}
+
+namespace {
+
+// Sweeps are grown by this much so rounding in the collision world's own AABBs (computed the
+// same way, possibly in another order) can never make a culled pair touch.
+constexpr double kSweepMargin = 1e-6;
+
+/// Bisection over the interior states of a -> b with n sub-steps (the states segmentValid
+/// visits), robot-only; extends `sweep` by the link-body AABBs of each state. `skip(i)` leaves
+/// out states already checked.
+template <typename Skip>
+bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n, std::vector<Eigen::AlignedBox3d>* sweep,
+                 Skip&& skip) {
+  const RobotModel& model = ctx.scene().robot;
+  const CollisionWorld& world = ctx.world();
+  std::vector<std::pair<int, int>> intervals{{0, n}};
+  for (std::size_t k = 0; k < intervals.size(); ++k) {
+    const auto [lo, hi] = intervals[k];
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    intervals.emplace_back(lo, mid);
+    intervals.emplace_back(mid, hi);
+    if (skip(mid)) continue;
+    if (!ctx.robotValid(model.interpolate(a, b, static_cast<double>(mid) / n))) return false;
+    if (sweep) {
+      const KinematicsData& kin = ctx.kinematics();
+      for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+        const auto& body = world.linkBodies[i];
+        (*sweep)[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion, const JointMetric& metric,
                                  const StaticRoadmapOptions& options, std::mt19937_64& rng,
                                  const StopCondition& stop) {
   const RobotModel& model = ctx.scene().robot;
-  StaticRoadmap roadmap(metric);
+  const CollisionWorld& world = ctx.world();
+  const int bodies = static_cast<int>(world.linkBodies.size());
+  StaticRoadmap roadmap(metric, bodies);
+  std::vector<Eigen::AlignedBox3d> boxes;
   const long long maxSamples = static_cast<long long>(options.nodes) * options.maxSamplesPerNode;
   for (long long tries = 0; roadmap.nodeCount() < options.nodes && tries < maxSamples; ++tries) {
     if (stop()) return roadmap;
     const VectorX q = sampleUniform(model, rng);
-    if (ctx.robotValid(q)) roadmap.addNode(q);
+    if (!ctx.robotValid(q)) continue;
+    boxes.clear();
+    linkBodyBoxes(world, ctx.kinematics(), boxes, kSweepMargin);
+    roadmap.addNode(q, boxes);
   }
-  SegmentCheck check;
-  check.step = options.step;
-  check.scope = CheckScope::RobotOnly;
-  const ObjectState none = ObjectState::absent();
   std::unordered_set<long long> tested;  // a rejected pair is not tried again from its other end
   const long long n = roadmap.nodeCount();
+  std::vector<Eigen::AlignedBox3d> sweep(bodies);
   for (int i = 0; i < roadmap.nodeCount(); ++i) {
     for (const auto& [d, j] : roadmap.index().kNearest(roadmap.node(i), options.neighbours + 1)) {
       if (stop()) return roadmap;
       if (j == i) continue;
       const long long pair = std::min(i, j) * n + std::max(i, j);
       if (!tested.insert(pair).second) continue;
-      if (segmentValid(ctx, motion, roadmap.node(i), roadmap.node(j), none, check)) roadmap.addEdge(i, j);
+      const VectorX &qa = roadmap.node(i), &qb = roadmap.node(j);
+      for (int k = 0; k < bodies; ++k) sweep[k] = roadmap.nodeBoxes(i)[k].merged(roadmap.nodeBoxes(j)[k]);
+      const int nTransit = motion.steps(qa, qb, options.step, false);
+      if (!robotStates(ctx, qa, qb, nTransit, &sweep, [](int) { return false; })) continue;
+      // The carrying resolution's states, minus those that coincide with transit ones.
+      const int nCarry = motion.steps(qa, qb, options.step, true);
+      const bool carryValid =
+          nCarry == nTransit ||
+          robotStates(ctx, qa, qb, nCarry, nullptr,
+                      [&](int k) { return (static_cast<long long>(k) * nTransit) % nCarry == 0; });
+      roadmap.addEdge(i, j, carryValid, sweep);
     }
   }
   return roadmap;
@@ -202,7 +300,7 @@ struct Hasher {
 std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& options, const JointMetric& metric,
                                std::uint64_t seed) {
   Hasher h;
-  h.text("regrasp static roadmap v1");
+  h.text("regrasp static roadmap v2");
   const RobotModel& robot = scene.robot;
   for (const Variable& v : robot.variables()) {
     h.text(v.name);

@@ -9,6 +9,7 @@
 #include "regrasp/connect/connection_planner.h"
 #include "regrasp/connect/query_sampler.h"
 #include "regrasp/connect/validity.h"
+#include "regrasp/kinematics.h"
 
 namespace regrasp {
 namespace {
@@ -65,6 +66,36 @@ TEST_F(PlannerDoor, StaticRoadmapIsValidForTheRobotAlone) {
   ASSERT_GE(inRoom, 0);
   ASSERT_GE(outside, 0);
   EXPECT_NE(rm.component(inRoom), rm.component(outside));
+}
+
+TEST_F(PlannerDoor, SweptBoxesHoldEveryCheckedState) {
+  // The culling of resting-object checks is sound only if each edge's boxes contain the link
+  // boxes at every state a validator visits.
+  const StaticRoadmap& rm = planner->roadmap();
+  ASSERT_EQ(rm.bodies(), static_cast<int>(world->linkBodies.size()));
+  KinematicsData kin(scene->robot);
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (int e = 0; e < rm.edgeCount(); e += 7) {
+    const VectorX &a = rm.node(rm.edge(e).a), &b = rm.node(rm.edge(e).b);
+    const int n = planner->motionMetric().steps(a, b, scene->planner.stepSize, false);
+    for (int i = 0; i <= n; ++i) {
+      forwardKinematics(scene->robot, scene->robotBase, scene->robot.interpolate(a, b, double(i) / n), kin);
+      boxes.clear();
+      linkBodyBoxes(*world, kin, boxes);
+      for (int k = 0; k < rm.bodies(); ++k) ASSERT_TRUE(rm.edgeSweep(e)[k].contains(boxes[k])) << "edge " << e << " state " << i;
+    }
+  }
+}
+
+TEST_F(PlannerDoor, RestingObjectFarAwayIsLabelledWithoutChecks) {
+  // Through the door with the box in the far corner: roadmap edges are settled by their swept
+  // boxes; only the query's own links to the roadmap need collision checks.
+  const ObjectState box = boxAt(0.5, 9.5);
+  const ConnectionResult r = plan(xy(2, 2), xy(8, 2), box);
+  ASSERT_TRUE(r.solved());
+  EXPECT_TRUE(valid(r, box));
+  EXPECT_GT(r.path.size(), 3u);  // the wall is in the way: it went through the roadmap
+  EXPECT_GT(r.edgesCulled, 0);
 }
 
 TEST_F(PlannerDoor, FreeQueryNeedsNoRepair) {
@@ -194,6 +225,8 @@ TEST_F(PlannerDoor, CacheRoundTripAndKey) {
   for (int e = 0; e < a.roadmap().edgeCount(); ++e) {
     EXPECT_EQ(a.roadmap().edge(e).a, b.roadmap().edge(e).a);
     EXPECT_EQ(a.roadmap().edge(e).b, b.roadmap().edge(e).b);
+    EXPECT_EQ(a.roadmap().edge(e).carryValid, b.roadmap().edge(e).carryValid);
+    for (int k = 0; k < a.roadmap().bodies(); ++k) EXPECT_TRUE(a.roadmap().edgeSweep(e)[k].isApprox(b.roadmap().edgeSweep(e)[k], 0.0));
   }
   // A different parameter or seed is a different key: the stale file is not used.
   PlannerSettings changed = scene->planner;
@@ -222,14 +255,14 @@ TEST(CacheFile, CorruptOrForeignFilesAreIgnored) {
     std::fputs("not a roadmap", f);
     std::fclose(f);
   }
-  EXPECT_FALSE(StaticRoadmap::load(file, 1, metric).has_value());
+  EXPECT_FALSE(StaticRoadmap::load(file, 1, metric, 0).has_value());
   StaticRoadmap rm(metric);
   rm.addNode(xy(1, 1));
   rm.addNode(xy(2, 2));
   rm.addEdge(0, 1);
   rm.save(file, 77);
-  EXPECT_FALSE(StaticRoadmap::load(file, 78, metric).has_value());
-  auto back = StaticRoadmap::load(file, 77, metric);
+  EXPECT_FALSE(StaticRoadmap::load(file, 78, metric, 0).has_value());
+  auto back = StaticRoadmap::load(file, 77, metric, 0);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->edgeCount(), 1);
   EXPECT_EQ(back->componentCount(), 1);

@@ -28,6 +28,9 @@ struct ConnectionQuery {
   ObjectState object;
   double budgetSeconds = 10.0; // wall-clock budget of the whole query
   int rrtIterations = 0;       // per RRT-Connect call; <= 0: settings.rrtMaxIterations
+  /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
+  /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
+  double escapeDistance = 0.08;
 };
 
 struct ConnectionResult {
@@ -35,7 +38,8 @@ struct ConnectionResult {
   std::vector<VectorX> path;   // from ... to; valid at settings.stepSize (Full scope)
   int repairs = 0;             // blocked stretches replaced by an RRT-Connect path
   int blockedEdges = 0;        // roadmap or query edges found blocked during this query
-  int edgesLabelled = 0;       // edges whose object status this query checked
+  int edgesLabelled = 0;       // edges whose status against the object this query settled
+  int edgesCulled = 0;         // of those, settled free by swept bounds alone (no check)
   int searches = 0;            // A* searches over the labelled roadmap
   bool fallback = false;       // solved (or tried) by RRT-Connect from -> to directly
   std::uint64_t checks = 0;    // collision checks of this query

@@ -9,31 +9,47 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "regrasp/connect/nearest_neighbors.h"
 #include "regrasp/motion.h"
 #include "regrasp/stop.h"
 
 namespace regrasp {
 
-/// Nodes and edges valid for the robot alone (CheckScope::RobotOnly, transit resolution).
+/// Nodes and edges valid for the robot alone (CheckScope::RobotOnly). Every edge is checked at
+/// the transit resolution and, once more, at the carrying resolution (a held object moves
+/// farther than the robot, so segmentValid visits more states); `carryValid` says whether it
+/// passed the second check too. Each node and edge also keeps, per link body, the world AABB
+/// swept over its checked states: a placed object whose AABB misses all of them cannot collide
+/// with that edge, so labelling it needs no collision check (after Leven & Hutchinson's
+/// workspace-to-roadmap maps, which the paper's §4.3 cites through Han & Amato 2001).
 class StaticRoadmap {
 public:
   struct Edge {
     int a = -1, b = -1;
-    double length = 0.0;  // JointMetric distance of its ends
+    double length = 0.0;     // JointMetric distance of its ends
+    bool carryValid = true;  // robot-valid at the carrying resolution as well
   };
 
-  explicit StaticRoadmap(JointMetric metric = {});
+  /// bodies: link bodies of the collision world (AABBs kept per body); 0 = no AABBs.
+  explicit StaticRoadmap(JointMetric metric = {}, int bodies = 0);
 
-  int addNode(const VectorX& q);
+  /// boxes: `bodies()` world AABBs of the link bodies at q (empty when bodies() == 0).
+  int addNode(const VectorX& q, const std::vector<Eigen::AlignedBox3d>& boxes = {});
   /// Adds the undirected edge a-b once; returns its index (the existing one if present).
-  int addEdge(int a, int b);
+  /// sweep: `bodies()` AABBs swept by the link bodies along it.
+  int addEdge(int a, int b, bool carryValid = true, const std::vector<Eigen::AlignedBox3d>& sweep = {});
   int findEdge(int a, int b) const;  // -1 when absent
 
   int nodeCount() const { return static_cast<int>(nodes_.size()); }
   int edgeCount() const { return static_cast<int>(edges_.size()); }
+  int bodies() const { return bodies_; }
   const VectorX& node(int i) const { return nodes_[i]; }
   const Edge& edge(int e) const { return edges_[e]; }
+  /// World AABBs of the link bodies at node i / swept along edge e (bodies() of them).
+  const Eigen::AlignedBox3d* nodeBoxes(int i) const { return nodeBoxes_.data() + std::size_t(i) * bodies_; }
+  const Eigen::AlignedBox3d* edgeSweep(int e) const { return edgeSweeps_.data() + std::size_t(e) * bodies_; }
   /// (neighbour, edge index) pairs of node i.
   const std::vector<std::pair<int, int>>& neighbours(int i) const { return adjacency_[i]; }
   const NearestNeighbors& index() const { return index_; }
@@ -42,16 +58,19 @@ public:
   int componentCount() const;
   int component(int node) const;
 
-  /// Binary file: magic, format version, key, dof, nodes, edges.
+  /// Binary file: magic, format version, key, sizes, nodes, edges, AABBs.
   void save(const std::string& file, std::uint64_t key) const;
-  /// The roadmap stored in `file` when it exists and carries `key` and this dof; else nullopt.
-  static std::optional<StaticRoadmap> load(const std::string& file, std::uint64_t key,
-                                           JointMetric metric);
+  /// The roadmap stored in `file` when it exists, carries `key` and matches dof and bodies;
+  /// else nullopt.
+  static std::optional<StaticRoadmap> load(const std::string& file, std::uint64_t key, JointMetric metric,
+                                           int bodies);
 
 private:
   std::vector<VectorX> nodes_;
   std::vector<Edge> edges_;
   std::vector<std::vector<std::pair<int, int>>> adjacency_;
+  int bodies_ = 0;
+  std::vector<Eigen::AlignedBox3d> nodeBoxes_, edgeSweeps_;
   NearestNeighbors index_;
   mutable std::vector<int> parent_;  // union-find, rebuilt on demand
   mutable int componentEdges_ = -1;  // edge count parent_ was built for
@@ -66,11 +85,21 @@ struct StaticRoadmapOptions {
 };
 
 /// Samples `nodes` uniform robot-valid configurations, then links each to its k nearest
-/// (JointMetric of `metric`) by RobotOnly segment checks. Polls `stop` (a partial roadmap is
-/// returned when it fires).
+/// (JointMetric of `metric`) by RobotOnly checks of the states segmentValid visits, at the
+/// transit and at the carrying resolution, recording the swept AABBs. Polls `stop` (a partial
+/// roadmap is returned when it fires).
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion,
                                  const JointMetric& metric, const StaticRoadmapOptions& options,
                                  std::mt19937_64& rng, const StopCondition& stop);
+
+/// World AABB of a box `local` (in a body frame) under pose t, as the collision world computes
+/// it, grown by `margin` metres.
+Eigen::AlignedBox3d worldAabb(const Pose& t, const Eigen::AlignedBox3d& local, double margin = 0.0);
+/// World AABBs of every link body of `world` for the link poses in `kin` (appended to out).
+void linkBodyBoxes(const CollisionWorld& world, const KinematicsData& kin, std::vector<Eigen::AlignedBox3d>& out,
+                   double margin = 0.0);
+/// World AABB of all the object's bodies with its frame at `objectWorld`.
+Eigen::AlignedBox3d objectAabb(const CollisionWorld& world, const Pose& objectWorld);
 
 /// Hash (FNV-1a 64) of what the static roadmap depends on: robot kinematics and collision
 /// geometry, base pose, disabled pairs, obstacles, the options, the metric and the seed.
