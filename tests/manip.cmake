@@ -1,1 +1,2 @@
-# Tests of the manip area (use regrasp_test(name files...)).
+# Tests of the manip area: manipulation graph, planner, dichotomy, validator.
+regrasp_test(test_manip manip/test_manip.cpp)

@@ -689,6 +689,13 @@ PlannerStatus ManipulationPlanner::buildGraph(const StopCondition& stop, bool un
   return impl_->build(stop, untilSolvable);
 }
 PlanResult ManipulationPlanner::solve(const StopCondition& stop) { return impl_->solve(stop); }
+std::optional<std::vector<Segment>> ManipulationPlanner::transformType1(const CgcpConfig& a, const CgcpConfig& b) {
+  std::vector<Segment> out;
+  impl_->stop = StopCondition::timeout(impl_->settings.timeLimit);
+  if (!impl_->transform(a, b, 0, out)) return std::nullopt;
+  impl_->mergeSegments(out);
+  return out;
+}
 void ManipulationPlanner::clearQuery() {
   // Anchors stay in the graph as ordinary nodes; the next query seeds its own.
   impl_->startAnchors.clear();

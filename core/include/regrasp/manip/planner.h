@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,9 @@ public:
   PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable = true);
   /// Full query (§5.3.4): connect start/goal, search, dichotomic transform, smoothing, validation.
   PlanResult solve(const StopCondition& stop);
+  /// The dichotomic transform (§5.3.4) of the Type1 path a -> b (same grasp and placement
+  /// classes) into transit and transfer segments; nullopt when it does not converge.
+  std::optional<std::vector<Segment>> transformType1(const CgcpConfig& a, const CgcpConfig& b);
   /// Drops start/goal links and the last solution; keeps the graph.
   void clearQuery();
   RoadmapSnapshot snapshot() const;

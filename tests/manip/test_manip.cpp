@@ -1,0 +1,220 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "regrasp/cgcp/sampler.h"
+#include "regrasp/cgcp/type1.h"
+#include "regrasp/manip/path_validator.h"
+#include "regrasp/manip/planner.h"
+#include "../test_support.h"
+
+using namespace regrasp;
+using namespace regrasp::test;
+
+namespace {
+
+std::shared_ptr<const Scene> scene(const std::string& name) { return loadScene(sourcePath("scenes/" + name + "/scene.yaml")); }
+
+PlanResult solveWall(double alpha, std::uint64_t seed) {
+  auto s = scene("wall");
+  PlannerSettings p = s->planner;
+  p.alpha = alpha;
+  p.seed = seed;
+  p.timeLimit = 120;
+  ManipulationPlanner planner(s, p);
+  return planner.solve(StopCondition());
+}
+
+// A valid solution shared by the validator tests (solved once).
+const PlanResult& wallSolution() {
+  static const PlanResult r = solveWall(0.9, 1);
+  return r;
+}
+
+}  // namespace
+
+TEST(ManipulationGraph, ComponentsMergeAndRoutesFollowEdges) {
+  ManipulationGraph g;
+  for (int i = 0; i < 4; ++i) g.addNode(MgNode{});
+  EXPECT_EQ(g.componentCount(), 4);
+  MgEdge e;
+  e.a = 2;
+  e.b = 1;
+  e.cost = 1.0;
+  g.addEdge(e);
+  e.a = 3;
+  e.b = 2;
+  g.addEdge(e);
+  EXPECT_EQ(g.componentCount(), 2);
+  EXPECT_EQ(g.component(3), 1);  // smallest id represents the component
+  EXPECT_FALSE(g.connected(0, 3));
+  auto route = g.shortestRoute({1}, {3});
+  ASSERT_TRUE(route);
+  ASSERT_EQ(route->edges.size(), 2u);
+  EXPECT_FALSE(route->edges[0].second);  // edge 0 is 2 -> 1, walked 1 -> 2
+  EXPECT_FALSE(g.shortestRoute({0}, {3}));
+}
+
+TEST(ManipulationPlanner, SolvesTheWallSceneWithAValidPath) {
+  const PlanResult& r = wallSolution();
+  ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;
+  EXPECT_GE(r.path.segments.size(), 3u);  // transit, transfer, transit at least
+  EXPECT_EQ(r.path.segments.front().kind, Segment::Kind::Transit);
+  EXPECT_EQ(r.path.segments.back().kind, Segment::Kind::Transit);
+  for (const char* key : {"total_time_s", "cgcp_time_s", "connection_time_s", "collision_checks", "local_cgcp_paths",
+                          "transit_transfer_paths", "dynamic_updates", "manipulation_nodes", "manipulation_paths",
+                          "regrasps", "segments", "path_length", "seed", "alpha"})
+    EXPECT_TRUE(r.stats.contains(key)) << key;
+  PathValidator v(scene("wall"));
+  EXPECT_TRUE(v.validate(r).valid) << v.validate(r).first.describe();
+}
+
+TEST(ManipulationPlanner, AlphaZeroStillSolves) {
+  const PlanResult r = solveWall(0.0, 2);
+  ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;
+  EXPECT_EQ(r.stats["alpha"].get<double>(), 0.0);
+}
+
+TEST(ManipulationPlanner, SameSeedSameResult) {
+  const PlanResult a = solveWall(0.9, 3), b = solveWall(0.9, 3);
+  auto s = scene("wall");
+  nlohmann::json ja = toJson(*s, a), jb = toJson(*s, b);
+  for (auto* j : {&ja, &jb})
+    for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s"}) (*j)["stats"].erase(t);
+  EXPECT_EQ(ja.dump(), jb.dump());
+}
+
+TEST(ManipulationPlanner, DichotomyTurnsASlideIntoTransitsAndTransfers) {
+  // A hand-made Type1 path: the bar slides on the floor while sliding in the gripper, the hand
+  // staying put (as through the Cage's passage).
+  auto s = scene("cage");
+  CollisionWorld world(s);
+  CollisionContext ctx(world);
+  ClosedChainSampler sampler(world, s->planner);
+  std::mt19937_64 rng(4);
+  VectorX qgA(1), qgB(1), qpA(3), qpB(3);
+  qpA << 0.45, -0.02, kPi / 2;
+  qgA << 0.02;
+  qpB << 0.45, 0.06, kPi / 2;  // 8 cm further along +y
+  qgB << -0.06;                // the same point of space on the bar
+  auto as = sampler.close(0, qgA, 0, qpA, ctx, rng);
+  ASSERT_FALSE(as.empty());
+  auto b = sampler.closeNear(0, qgB, 0, qpB, as[0].q, ctx);
+  ASSERT_TRUE(b);
+  Type1LocalPlanner type1(world, s->planner);
+  ASSERT_TRUE(type1.connect(as[0], *b, ctx)) << toString(type1.lastOutcome());
+
+  ManipulationPlanner planner(s, s->planner);
+  auto segs = planner.transformType1(as[0], *b);
+  ASSERT_TRUE(segs);
+  ASSERT_GE(segs->size(), 2u);
+  // Alternating kinds; re-grasps through the passage.
+  for (std::size_t k = 1; k < segs->size(); ++k) EXPECT_NE((*segs)[k].kind, (*segs)[k - 1].kind);
+  // Valid as a manipulation path between the two ends.
+  PlanResult r;
+  r.solved = true;
+  r.path.segments = *segs;
+  r.start.robot = as[0].q;
+  r.start.mode = segs->front().kind == Segment::Kind::Transfer ? ManipulationState::Mode::Grasped : ManipulationState::Mode::Placed;
+  r.start.domain = 0;
+  r.start.params = r.start.mode == ManipulationState::Mode::Grasped ? qgA : qpA;
+  r.goal.robot = b->q;
+  r.goal.mode = segs->back().kind == Segment::Kind::Transfer ? ManipulationState::Mode::Grasped : ManipulationState::Mode::Placed;
+  r.goal.domain = 0;
+  r.goal.params = r.goal.mode == ManipulationState::Mode::Grasped ? qgB : qpB;
+  PathValidator v(s);
+  const auto report = v.validate(r);
+  EXPECT_TRUE(report.valid) << report.first.describe();
+}
+
+class ValidatorRejects : public ::testing::Test {
+protected:
+  void SetUp() override {
+    ASSERT_TRUE(wallSolution().solved);
+    result = wallSolution();
+    s = scene("wall");
+  }
+  std::string verdict(const PlanResult& r) {
+    PathValidator v(s);
+    const auto report = v.validate(r);
+    return report.valid ? "valid" : report.first.describe();
+  }
+  int transferIndex() const {
+    for (std::size_t k = 0; k < result.path.segments.size(); ++k)
+      if (result.path.segments[k].kind == Segment::Kind::Transfer) return static_cast<int>(k);
+    return -1;
+  }
+  PlanResult result;
+  std::shared_ptr<const Scene> s;
+};
+
+TEST_F(ValidatorRejects, AWaypointInCollision) {
+  Segment& seg = result.path.segments.front();
+  VectorX bad = seg.waypoints.front();
+  bad[1] = 0.0;  // upper arm level at shoulder height
+  bad[2] = -1.5708;  // forearm pointing down from the elbow, 0.3 m into the floor
+  seg.waypoints.insert(seg.waypoints.begin() + 1, bad);
+  EXPECT_NE(verdict(result).find("collision"), std::string::npos) << verdict(result);
+}
+
+TEST_F(ValidatorRejects, AGraspChangeInsideATransfer) {
+  const int k = transferIndex();
+  ASSERT_GE(k, 0);
+  Segment second = result.path.segments[k];
+  Segment& first = result.path.segments[k];
+  ASSERT_GE(first.waypoints.size(), 2u);
+  // Split the transfer in two at its second waypoint with a different grasp for the second part.
+  second.waypoints.erase(second.waypoints.begin());
+  first.waypoints.resize(2);
+  second.waypoints.insert(second.waypoints.begin(), first.waypoints.back());
+  second.params[0] += 0.05;
+  result.path.segments.insert(result.path.segments.begin() + k + 1, second);
+  EXPECT_NE(verdict(result).find("grasp changed inside a transfer"), std::string::npos) << verdict(result);
+}
+
+TEST_F(ValidatorRejects, AnObjectMoveInsideATransit) {
+  Segment& t = result.path.segments.front();
+  ASSERT_EQ(t.kind, Segment::Kind::Transit);
+  Segment second = t;
+  second.waypoints.assign(t.waypoints.end() - 1, t.waypoints.end());
+  second.waypoints.insert(second.waypoints.begin(), t.waypoints.back());
+  second.params[1] += 0.1;  // the bar jumps 10 cm while nobody holds it
+  result.path.segments.insert(result.path.segments.begin() + 1, second);
+  EXPECT_NE(verdict(result).find("object moved"), std::string::npos) << verdict(result);
+}
+
+TEST_F(ValidatorRejects, ADiscontinuity) {
+  const int k = transferIndex();
+  result.path.segments[k].waypoints.front()[0] += 0.05;
+  EXPECT_NE(verdict(result).find("discontinuity"), std::string::npos) << verdict(result);
+}
+
+TEST_F(ValidatorRejects, AJointLimitViolation) {
+  Segment& seg = result.path.segments.back();
+  VectorX q = seg.waypoints.front();
+  q[2] = 0.5;  // the Cage and Wall scenes bound the elbow to [-pi, 0]
+  seg.waypoints.insert(seg.waypoints.begin() + 1, q);
+  EXPECT_NE(verdict(result).find("joint limits"), std::string::npos) << verdict(result);
+}
+
+TEST(ManipulationPlanner, InvalidStartIsReported) {
+  std::string text = readFile(sourcePath("scenes/wall/scene.yaml"));
+  text.replace(text.find("../../resources/"), 16, sourcePath("resources/"));
+  const std::string from = "params: [0.55, 0.45, 0.6]";
+  text.replace(text.find(from), from.size(), "params: [0.0, -0.42, 0.0]");  // through the wall
+  auto s = loadScene(writeTemp("bad_start.yaml", text));
+  ManipulationPlanner planner(s, s->planner);
+  const PlanResult r = planner.solve(StopCondition());
+  EXPECT_FALSE(r.solved);
+  EXPECT_EQ(r.status, "invalid_start");
+  EXPECT_NE(r.reason.find("long_wall"), std::string::npos) << r.reason;
+}
+
+TEST(ManipulationPlanner, ResultJsonRoundTrips) {
+  const PlanResult& r = wallSolution();
+  auto s = scene("wall");
+  const std::string file = writeTemp("wall_result.json", toJson(*s, r).dump());
+  const PlanResult back = readPlanResult(*s, file);
+  ASSERT_EQ(back.path.segments.size(), r.path.segments.size());
+  EXPECT_EQ(toJson(*s, back)["segments"], toJson(*s, r)["segments"]);
+}
