@@ -151,8 +151,9 @@ protected:
 TEST_F(ValidatorRejects, AWaypointInCollision) {
   Segment& seg = result.path.segments.front();
   VectorX bad = seg.waypoints.front();
-  bad[1] = 0.0;  // upper arm level at shoulder height
-  bad[2] = -1.5708;  // forearm pointing down from the elbow, 0.3 m into the floor
+  bad[0] = 0.0;
+  bad[1] = -2.8;  // upper arm reaching forward and down
+  bad[2] = -1.5708;  // forearm pointing down from the elbow, into the floor
   seg.waypoints.insert(seg.waypoints.begin() + 1, bad);
   EXPECT_NE(verdict(result).find("collision"), std::string::npos) << verdict(result);
 }
