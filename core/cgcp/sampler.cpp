@@ -205,7 +205,7 @@ std::vector<CgcpConfig> ClosedChainSampler::close(int grasp, const VectorX& qGra
     if (!accept(c, ctx)) continue;
     bool distinct = true;
     for (const CgcpConfig& o : out)
-      if (s.robot.distance(o.q, c.q) < 0.1) distinct = false;
+      if (s.robot.distance(o.q, c.q) < kDistinctBranches) distinct = false;
     if (distinct) out.push_back(c);
   }
   counters_.accepted += out.size();

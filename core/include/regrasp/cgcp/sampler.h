@@ -67,6 +67,8 @@ public:
   static constexpr double kClosureTolerance = 1e-6;
   /// Active-joint draws per closure attempt before giving up.
   static constexpr int kRlgAttempts = 20;
+  /// Two closures of one draw closer than this (joint distance) are the same branch.
+  static constexpr double kDistinctBranches = 0.1;
 
 private:
   IkRequest passiveRequest(const Pose& target) const;
