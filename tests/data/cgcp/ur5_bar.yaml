@@ -1,5 +1,7 @@
-name: ur5 bar scratch
-package_path: ["example-robot-data=/work/shared/robots/ur5"]
+# CG∩CP test scene: the real UR5 with its 3-box gripper from ../shared/robots (not bundled),
+# limits of ±pi, a bar on the floor. Used to count IK branches (8 for a UR5). Resolve the
+# package with REGRASP_PACKAGE_PATH=example-robot-data=<shared>/robots/ur5
+name: ur5 bar (cgcp tests)
 robot:
   urdf: package://example-robot-data/robots/ur_description/urdf/ur5_gripper.urdf
   srdf: package://example-robot-data/robots/ur_description/srdf/ur5_gripper.srdf
