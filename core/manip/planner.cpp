@@ -381,9 +381,34 @@ struct ManipulationPlanner::Impl {
       }
       return chain.clamp(out);
     };
-    const VectorX qg = perturb(scene->grasps[base.grasp].chain, base.qGrasp);
     const VectorX qp = perturb(scene->placements[base.placement].chain, base.qPlace);
+    VectorX qg = perturb(scene->grasps[base.grasp].chain, base.qGrasp);
+    // Half the draws keep the hand where it was and let the object slide in it: the grasp
+    // parameters are fitted (Gauss-Newton) so the tool pose over the moved placement stays
+    // closest to the node's. These are the CG∩CP neighbours that cross a passage.
+    if (unit(rng) < 0.5) qg = holdTool(base, qp);
     return sampler.close(base.grasp, qg, base.placement, qp, ctx, rng);
+  }
+
+  // Grasp parameters that keep the tool pose of `base` best over placement parameters qp.
+  VectorX holdTool(const CgcpConfig& base, const VectorX& qp) const {
+    const VirtualChain& chain = scene->grasps[base.grasp].chain;
+    const Pose target = cgcpToolTarget(*scene, base);
+    const Pose object = scene->placements[base.placement].objectPose(qp);
+    VectorX qg = base.qGrasp;
+    const int d = chain.dimension();
+    for (int it = 0; it < 8 && d > 0; ++it) {
+      const auto e0 = poseError(object * chain.transform(qg), target);
+      Eigen::MatrixXd J(6, d);
+      for (int i = 0; i < d; ++i) {
+        VectorX h = qg;
+        h[i] += 1e-6;
+        J.col(i) = (e0 - poseError(object * chain.transform(h), target)) / 1e-6;
+      }
+      const VectorX step = (J.transpose() * J + 1e-9 * Eigen::MatrixXd::Identity(d, d)).ldlt().solve(J.transpose() * e0);
+      qg = chain.clamp(qg + step);
+    }
+    return qg;
   }
 
   // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------

@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- Regrasp's bundled 6-DoF arm: the public UR5 kinematic parameters (Denavit-Hartenberg
      d1=0.089159, a2=-0.425, a3=-0.39225, d4=0.10915, d5=0.09465, d6=0.0823) written so that
-     each link frame is the DH frame, with primitive collision geometry and a two-finger
+     each link frame is the DH frame (shoulder pan and wrist 3 turn without limit, as the
+     real arm's +-2 pi joints do), with primitive collision geometry and a two-finger
      parallel gripper modelled open. The tool centre point link `tcp` sits between the
      fingertips, 0.09 m along the flange's z axis. Authored for Regrasp; not derived from
      any vendor file. -->
@@ -16,10 +17,10 @@
     <collision><origin xyz="0 0 0.0175"/><geometry><cylinder radius="0.075" length="0.035"/></geometry></collision>
   </link>
 
-  <joint name="shoulder_pan_joint" type="revolute">
+  <joint name="shoulder_pan_joint" type="continuous">
     <parent link="base_link"/><child link="shoulder_link"/>
     <origin xyz="0 0 0.089159" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.14159265358979" upper="3.14159265358979" effort="150" velocity="3.15"/>
+    <limit effort="150" velocity="3.15"/>
   </joint>
   <link name="shoulder_link">
     <visual><origin xyz="0 0 0"/><geometry><cylinder radius="0.06" length="0.12"/></geometry><material name="joint_grey"/></visual>
@@ -70,10 +71,10 @@
     <collision><origin xyz="0 0 -0.035"/><geometry><cylinder radius="0.042" length="0.11"/></geometry></collision>
   </link>
 
-  <joint name="wrist_3_joint" type="revolute">
+  <joint name="wrist_3_joint" type="continuous">
     <parent link="wrist_2_link"/><child link="wrist_3_link"/>
     <origin xyz="0 0.0823 0" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.14159265358979" upper="3.14159265358979" effort="28" velocity="3.2"/>
+    <limit effort="28" velocity="3.2"/>
   </joint>
   <link name="wrist_3_link">
     <visual><origin xyz="0 0 -0.025"/><geometry><cylinder radius="0.04" length="0.05"/></geometry><material name="joint_grey"/></visual>

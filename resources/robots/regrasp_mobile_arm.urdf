@@ -26,10 +26,10 @@
     <collision><origin xyz="0 0 0.0175"/><geometry><cylinder radius="0.075" length="0.035"/></geometry></collision>
   </link>
 
-  <joint name="shoulder_pan_joint" type="revolute">
+  <joint name="shoulder_pan_joint" type="continuous">
     <parent link="arm_base_link"/><child link="shoulder_link"/>
     <origin xyz="0 0 0.089159" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.14159265358979" upper="3.14159265358979" effort="150" velocity="3.15"/>
+    <limit effort="150" velocity="3.15"/>
   </joint>
   <link name="shoulder_link">
     <visual><origin xyz="0 0 0"/><geometry><cylinder radius="0.06" length="0.12"/></geometry><material name="joint_grey"/></visual>
@@ -80,10 +80,10 @@
     <collision><origin xyz="0 0 -0.035"/><geometry><cylinder radius="0.042" length="0.11"/></geometry></collision>
   </link>
 
-  <joint name="wrist_3_joint" type="revolute">
+  <joint name="wrist_3_joint" type="continuous">
     <parent link="wrist_2_link"/><child link="wrist_3_link"/>
     <origin xyz="0 0.0823 0" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.14159265358979" upper="3.14159265358979" effort="28" velocity="3.2"/>
+    <limit effort="28" velocity="3.2"/>
   </joint>
   <link name="wrist_3_link">
     <visual><origin xyz="0 0 -0.025"/><geometry><cylinder radius="0.04" length="0.05"/></geometry><material name="joint_grey"/></visual>

@@ -68,3 +68,4 @@ planner:
   time_limit: 60
   ik_branches: 2
   ik_restarts: 20
+  local_sampling: 0.5

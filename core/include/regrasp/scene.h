@@ -47,8 +47,8 @@ struct PlannerSettings {
   double rrtRange = 0.5;       // rad: RRT-Connect extension step in joint space
   int ikRestarts = 40;         // random IK restarts per closed-chain sample (CG∩CP)
   int ikBranches = 8;          // distinct IK branches kept per closed-chain sample
-  double localSampling = 0.5;  // share of NEW_CONFIG draws near a graph node (0: uniform only)
-  double localSamplingScale = 0.05;  // their spread, as a fraction of each parameter range
+  double localSampling = 0.0;  // share of NEW_CONFIG draws near a graph node (0: uniform only)
+  double localSamplingScale = 0.02;  // their spread, as a fraction of each parameter range
 };
 
 /// Loaded scene; never modified after loadScene returns.
