@@ -7,6 +7,7 @@ set(REGRASP_CLI_SOURCES
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cgcp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/connect.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/manip.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.cmake)
 
 add_library(regrasp_cli STATIC ${REGRASP_CLI_SOURCES})
 target_include_directories(regrasp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -107,6 +107,8 @@ const CommandEntry kCommands[] = {
     {"explore", cmdExplore, "explore SCENE [--seed S] [--ntry N] [--query-draws N] [--out FILE.json] [--nodes]  CG∩CP visibility roadmap"},
     {"bench-connect", cmdBenchConnect,
      "bench-connect SCENE [--queries N] [--seed S] [--budget SEC] [--out FILE.json] [--cache FILE|auto] [--no-ompl] [--per-query]  transit/transfer planners side by side"},
+    {"bench", cmdBench,
+     "bench SCENE... [--seeds N] [--first-seed S] [--alpha A,B,...] [--time-limit T] [--out DIR] [--shard K/N] [--list] [--quiet]  Table-1 statistics per (scene, alpha, seed): CSV, JSON lines, OMPL log"},
 };
 
 void printUsage(std::ostream& os) {
