@@ -26,6 +26,7 @@ regrasp_test(test_foundation
 include(${CMAKE_CURRENT_SOURCE_DIR}/cgcp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/connect.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/manip.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/scenes.cmake)
 if(REGRASP_BUILD_GUI)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gui.cmake)
 endif()
