@@ -8,6 +8,7 @@ get_filename_component(REGRASP_SHARED_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/rob
 function(regrasp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE regrasp_cli GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.h
   target_compile_definitions(${name} PRIVATE
     REGRASP_SOURCE_DIR="${REGRASP_SOURCE_DIR}"
     TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -27,6 +28,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cgcp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/connect.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/manip.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenes.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/reliability.cmake)
 if(REGRASP_BUILD_GUI)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gui.cmake)
 endif()
