@@ -110,7 +110,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     selectedEvent_ = -1;
     highlight_.clear();
     view_->clearPreview();
-    player_->clear(tr("No solution yet: build a roadmap, then Solve (F6) or Plan (F7)."));
+    player_->clear(tr("No solution yet: grow a roadmap (Run, Step) and Solve (F6)."));
     view_->showStart();
     redrawRoadmap();
     parameters_->setPendingReset(false);
@@ -236,21 +236,18 @@ void MainWindow::buildActions() {
   resetAct_ = action(tr("R&eset"), "reset", QKeySequence(Qt::CTRL | Qt::Key_R),
                      tr("Discard the roadmap; a new planner with the panel's parameters"));
   solveAct_ = action(tr("S&olve"), "solve", QKeySequence(Qt::Key_F6),
-                     tr("Query the current roadmap: connect start and goal, transform, smooth"));
-  planAct_ = action(tr("&Plan"), "plan", QKeySequence(Qt::Key_F7),
-                    tr("Build until start and goal connect, then solve (what `regrasp plan` does)"));
+                     tr("Expand until start and goal connect, then the query: search, dichotomic "
+                        "transform, smoothing (from a fresh planner: what `regrasp plan` does)"));
   auto* planner = menuBar()->addMenu(tr("&Planner"));
   for (QAction* a : {runAct_, pauseAct_, stepAct_, stopAct_, resetAct_}) planner->addAction(a);
   planner->addSeparator();
   planner->addAction(solveAct_);
-  planner->addAction(planAct_);
   connect(runAct_, &QAction::triggered, session_, &PlanningSession::run);
   connect(pauseAct_, &QAction::triggered, session_, &PlanningSession::pause);
   connect(stepAct_, &QAction::triggered, session_, &PlanningSession::step);
   connect(stopAct_, &QAction::triggered, session_, &PlanningSession::stop);
   connect(resetAct_, &QAction::triggered, session_, &PlanningSession::reset);
   connect(solveAct_, &QAction::triggered, session_, &PlanningSession::solve);
-  connect(planAct_, &QAction::triggered, session_, &PlanningSession::plan);
 
   // View
   auto* viewMenu = menuBar()->addMenu(tr("&View"));
@@ -330,7 +327,7 @@ void MainWindow::buildActions() {
         this, tr("Mouse and keys"),
         tr("Left drag: orbit about the vertical axis\nMiddle drag or Shift + left drag: pan\n"
            "Wheel or right drag: zoom\nDouble click or Home: fit to scene\nCtrl+1…6: view presets\n\n"
-           "F5 run · F8 pause · F10 step · Shift+F5 stop · Ctrl+R reset · F6 solve · F7 plan"));
+           "F5 run · F8 pause · F10 step · Shift+F5 stop · Ctrl+R reset · F6 solve"));
   });
   help->addAction(tr("&About Regrasp Studio"), this, [this] {
     QMessageBox::about(this, tr("About Regrasp Studio"),
@@ -348,7 +345,7 @@ void MainWindow::buildActions() {
   auto* plannerBar = addToolBar(tr("Planner"));
   plannerBar->setObjectName(QStringLiteral("plannerToolbar"));
   plannerBar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-  for (QAction* a : {runAct_, pauseAct_, stepAct_, stopAct_, resetAct_, solveAct_, planAct_})
+  for (QAction* a : {runAct_, pauseAct_, stepAct_, stopAct_, resetAct_, solveAct_})
     plannerBar->addAction(a);
   auto* viewBar = addToolBar(tr("View"));
   viewBar->setObjectName(QStringLiteral("viewToolbar"));
@@ -364,8 +361,7 @@ void MainWindow::updateActions() {
   pauseAct_->setEnabled(s == PlanningSession::State::Expanding);
   stopAct_->setEnabled(session_->busy());
   resetAct_->setEnabled(scene);
-  solveAct_->setEnabled(scene && idle && session_->stats().manipulationNodes > 0);
-  planAct_->setEnabled(scene && idle);
+  solveAct_->setEnabled(scene && idle);
   reloadAct_->setEnabled(scene && !session_->busy());
   exportAct_->setEnabled(session_->result().has_value());
 }

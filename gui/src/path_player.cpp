@@ -85,7 +85,7 @@ PathPlayer::PathPlayer(QWidget* parent) : QWidget(parent) {
   connect(segments_, &QListWidget::currentRowChanged, this, [this](int row) {
     if (row >= 0 && row < static_cast<int>(rowTimes_.size()) && !scrubbing_) seek(rowTimes_[static_cast<std::size_t>(row)]);
   });
-  clear(tr("No solution yet: build a roadmap, then Solve (F6) or Plan (F7)."));
+  clear(tr("No solution yet: grow a roadmap (Run, Step) and Solve (F6)."));
 }
 
 void PathPlayer::fillSegments(const Scene& scene, const ManipulationPath& path) {

@@ -23,9 +23,30 @@ private:
 
 PlannerWorker::PlannerWorker(PlannerFactory factory, double reportInterval)
     : factory_(std::move(factory)), reportInterval_(reportInterval),
-      observer_(std::make_unique<Observer>(*this)) {}
+      observer_(std::make_unique<Observer>(*this)) {
+  // Evaluated on the worker thread only (the planner runs there), so armed_ needs no lock; the
+  // commands' own conditions carry the atomic flag the GUI thread sets.
+  plannerStop_ = StopCondition::predicate([this] {
+    if (!armed_) return false;
+    if ((*armed_)()) return true;
+    return armedLimit_ > 0 && armedClock_ && armedClock_->seconds() > armedLimit_;
+  });
+}
 
 PlannerWorker::~PlannerWorker() = default;
+
+void PlannerWorker::arm(const StopCondition& stop, double timeLimit) {
+  armed_ = stop;
+  armedClock_.emplace();
+  armedLimit_ = timeLimit;
+}
+
+void PlannerWorker::disarm() {
+  armed_.reset();
+  armedClock_.reset();
+  armedLimit_ = 0.0;
+  observing_ = false;
+}
 
 void PlannerWorker::reset(int generation, std::shared_ptr<const Scene> scene,
                           PlannerSettings settings) {
@@ -54,7 +75,7 @@ bool PlannerWorker::ensurePlanner(int generation) {
 void PlannerWorker::observed(const ExpansionEvent& event) {
   if (!observing_) return;
   pending_.push_back(event);
-  // Called by buildGraph between iterations, where the graph is consistent: safe to snapshot.
+  // Called at the end of an iteration, where the graph is consistent: safe to snapshot.
   flush(generation_, false);
 }
 
@@ -73,47 +94,34 @@ void PlannerWorker::flush(int generation, bool force) {
 void PlannerWorker::expand(int generation, int count, StopCondition stop) {
   try {
     if (!ensurePlanner(generation)) return emit finished(generation, QStringLiteral("failed"));
-    QString status = QStringLiteral("stopped");
-    const StopCondition limit =
-        count < 0 ? stop.withTimeout(settings_.timeLimit) : stop;
-    for (int i = 0; count < 0 || i < count; ++i) {
-      if (limit()) {
-        status = stop.terminated() ? QStringLiteral("stopped") : QStringLiteral("time limit");
-        break;
+    QString status;
+    if (count < 0) {
+      // Run: the planner's own loop, which polls the condition inside each iteration too.
+      arm(stop, settings_.timeLimit);
+      observing_ = true;
+      const PlannerStatus built = planner_->buildGraph(plannerStop_, false);
+      status = built == PlannerStatus::Exhausted
+                   ? QStringLiteral("converged (%1 consecutive failures)").arg(settings_.ntry)
+               : stop.terminated() ? QStringLiteral("stopped")
+                                   : QStringLiteral("time limit");
+    } else {
+      // Exactly `count` iterations (Step, --run-steps), whatever the coverage.
+      arm(stop, 0.0);
+      status = QStringLiteral("done");
+      for (int i = 0; i < count; ++i) {
+        if (stop()) {
+          status = QStringLiteral("stopped");
+          break;
+        }
+        pending_.push_back(planner_->expand());
+        flush(generation, false);
       }
-      pending_.push_back(planner_->expand());
-      flush(generation, false);
-      if (count < 0 && planner_->stats().consecutiveFailures >= settings_.ntry) {
-        status = QStringLiteral("converged (%1 consecutive failures)").arg(settings_.ntry);
-        break;
-      }
-      if (count >= 0 && i + 1 == count) status = QStringLiteral("done");
     }
-    if (count == 0) status = QStringLiteral("done");
+    disarm();
     flush(generation, true);
     emit finished(generation, status);
   } catch (const std::exception& e) {
-    emit failed(generation, QString::fromStdString(e.what()));
-    emit finished(generation, QStringLiteral("failed"));
-  }
-}
-
-void PlannerWorker::plan(int generation, StopCondition stop) {
-  try {
-    if (!ensurePlanner(generation)) return emit finished(generation, QStringLiteral("failed"));
-    const StopCondition limit = stop.withTimeout(settings_.timeLimit);
-    observing_ = true;
-    const PlannerStatus built = planner_->buildGraph(limit, true);
-    observing_ = false;
-    flush(generation, true);
-    emit stage(generation, QStringLiteral("roadmap: %1").arg(toString(built)));
-    PlanResult result = planner_->solve(limit);
-    flush(generation, true);
-    const QString status = QString::fromStdString(result.status);
-    emit solved(generation, std::move(result));
-    emit finished(generation, status);
-  } catch (const std::exception& e) {
-    observing_ = false;
+    disarm();
     emit failed(generation, QString::fromStdString(e.what()));
     emit finished(generation, QStringLiteral("failed"));
   }
@@ -122,15 +130,16 @@ void PlannerWorker::plan(int generation, StopCondition stop) {
 void PlannerWorker::solve(int generation, StopCondition stop) {
   try {
     if (!ensurePlanner(generation)) return emit finished(generation, QStringLiteral("failed"));
+    arm(stop, 0.0);  // the planner applies its own time limit to a query
     observing_ = true;
-    PlanResult result = planner_->solve(stop.withTimeout(settings_.timeLimit));
-    observing_ = false;
+    PlanResult result = planner_->solve(plannerStop_);
+    disarm();
     flush(generation, true);
     const QString status = QString::fromStdString(result.status);
     emit solved(generation, std::move(result));
     emit finished(generation, status);
   } catch (const std::exception& e) {
-    observing_ = false;
+    disarm();
     emit failed(generation, QString::fromStdString(e.what()));
     emit finished(generation, QStringLiteral("failed"));
   }
@@ -252,14 +261,6 @@ void PlanningSession::solve() {
   const int g = generation_;
   auto worker = worker_;
   submit(State::Solving, true, [worker, g, stop = current_] { worker->solve(g, stop); });
-}
-
-void PlanningSession::plan() {
-  if (!canStart()) return;
-  current_ = StopCondition();
-  const int g = generation_;
-  auto worker = worker_;
-  submit(State::Solving, true, [worker, g, stop = current_] { worker->plan(g, stop); });
 }
 
 void PlanningSession::onProgress(const Progress& p) {

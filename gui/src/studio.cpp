@@ -80,7 +80,7 @@ int runStudio(int argc, char** argv) {
   const QCommandLineOption screenshot(QStringLiteral("screenshot"), QStringLiteral("Render the 3D view to FILE (PNG) and exit."), QStringLiteral("FILE"));
   const QCommandLineOption screenshotWindow(QStringLiteral("screenshot-window"), QStringLiteral("Render the whole window to FILE (PNG) and exit."), QStringLiteral("FILE"));
   const QCommandLineOption runSteps(QStringLiteral("run-steps"), QStringLiteral("Run N expansion steps on the worker first."), QStringLiteral("N"));
-  const QCommandLineOption solve(QStringLiteral("solve"), QStringLiteral("Solve: on the roadmap of --run-steps, else build until solvable and solve (as `regrasp plan`)."));
+  const QCommandLineOption solve(QStringLiteral("solve"), QStringLiteral("Solve the query (after --run-steps: from that roadmap; alone: exactly `regrasp plan`)."));
   const QCommandLineOption playAt(QStringLiteral("play-at"), QStringLiteral("Show the solution playback at fraction F (0..1)."), QStringLiteral("F"));
   const QCommandLineOption selectEvent(QStringLiteral("select-event"), QStringLiteral("Select expansion event K (0-based) in the log: ghost preview and replay."), QStringLiteral("K"));
   const QCommandLineOption timeline(QStringLiteral("timeline"), QStringLiteral("Replay the roadmap as it was after step K."), QStringLiteral("K"));
@@ -152,8 +152,7 @@ int runStudio(int argc, char** argv) {
   }
   int code = 0;
   if (cli.isSet(solve)) {
-    if (cli.isSet(runSteps)) session.solve();
-    else session.plan();
+    session.solve();
     waitUntilIdle(session);
     if (!session.result() || !session.result()->solved) code = 1;
     std::printf("solve: %s\n", session.result() ? session.result()->status.c_str() : "no result");

@@ -62,9 +62,9 @@ ExpansionEvent added(int iteration, int node) {
 /// it runs on.
 class ScriptedPlanner final : public PlannerBackend {
 public:
-  ScriptedPlanner(int stepMs, std::atomic<int>* constructed, std::atomic<bool>* ranOnGuiThread,
+  ScriptedPlanner(int stepMs, int ntry, std::atomic<int>* constructed, std::atomic<bool>* ranOnGuiThread,
                   QThread* guiThread)
-      : stepMs_(stepMs), ranOnGuiThread_(ranOnGuiThread), guiThread_(guiThread) {
+      : stepMs_(stepMs), ntry_(ntry), ranOnGuiThread_(ranOnGuiThread), guiThread_(guiThread) {
     if (constructed) ++*constructed;
     note();
   }
@@ -90,18 +90,21 @@ public:
     e.elapsed = iterations_ * stepMs_ / 1000.0;
     return e;
   }
-  PlannerStatus buildGraph(const StopCondition& stop, bool) override {
-    for (int i = 0; i < 6 && !stop(); ++i) {
+  /// Like the real one: until stop, ntry consecutive failures, or (untilSolvable) 3 nodes.
+  PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable) override {
+    while (!stop()) {
+      if (untilSolvable && nodes_.size() >= 3) return PlannerStatus::Solved;
+      if (failures_ >= ntry_) return PlannerStatus::Exhausted;
       const ExpansionEvent e = expand();
       if (observer_) observer_->onExpansion(e);
     }
-    return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Solved;
+    return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout;
   }
-  PlanResult solve(const StopCondition&) override {
+  PlanResult solve(const StopCondition& stop) override {
     note();
     PlanResult r;
-    r.solved = true;
-    r.status = "solved";
+    r.solved = buildGraph(stop, true) == PlannerStatus::Solved;
+    r.status = r.solved ? "solved" : "not_connected";
     return r;
   }
   RoadmapSnapshot snapshot() const override {
@@ -125,7 +128,7 @@ private:
   void note() {
     if (QThread::currentThread() == guiThread_ && ranOnGuiThread_) *ranOnGuiThread_ = true;
   }
-  int stepMs_;
+  int stepMs_, ntry_;
   std::atomic<bool>* ranOnGuiThread_;
   QThread* guiThread_;
   PlannerObserver* observer_ = nullptr;
@@ -152,8 +155,8 @@ class GuiLogicTest : public QObject {
 
   PlannerFactory scripted(int stepMs) {
     QThread* gui = QThread::currentThread();
-    return [this, stepMs, gui](std::shared_ptr<const Scene>, const PlannerSettings&) {
-      return std::make_unique<ScriptedPlanner>(stepMs, &constructed_, &ranOnGui_, gui);
+    return [this, stepMs, gui](std::shared_ptr<const Scene>, const PlannerSettings& s) {
+      return std::make_unique<ScriptedPlanner>(stepMs, s.ntry, &constructed_, &ranOnGui_, gui);
     };
   }
 
@@ -473,17 +476,21 @@ private slots:
     QCOMPARE(constructed_.load(), built + 1);
   }
 
-  void planBuildsThroughTheObserverThenSolves() {
+  void solveExpandsThroughTheObserverThenAnswersTheQuery() {
     PlanningSession session(scripted(0));
     session.setScene(cage_);
     QSignalSpy solved(&session, &PlanningSession::solved);
-    session.plan();
+    session.solve();
     QCOMPARE(session.state(), PlanningSession::State::Solving);
     QVERIFY(waitIdle(session));
     QCOMPARE(solved.count(), 1);
     QVERIFY(session.result() && session.result()->solved);
-    QCOMPARE(static_cast<int>(session.events().size()), 6);  // buildGraph's steps, via the observer
+    QCOMPARE(static_cast<int>(session.events().size()), 6);  // its expansion steps, via the observer
     QCOMPARE(session.snapshot()->iteration, 6);
+    // Steps after a query still expand (the planner's kept stop condition reads "go on").
+    session.step();
+    QVERIFY(waitIdle(session));
+    QCOMPARE(session.stats().iterations, 7);
   }
 };
 

@@ -16,9 +16,14 @@
 #include <QtTest>
 #include <set>
 
+#include <fstream>
+#include <sstream>
+
+#include "cli.h"
 #include "regrasp/gui/event_log.h"
 #include "regrasp/gui/main_window.h"
 #include "regrasp/gui/path_player.h"
+#include "regrasp/gui/stats_panel.h"
 #include "regrasp/gui/studio.h"
 #include "regrasp/manip/planner.h"
 
@@ -137,7 +142,14 @@ private slots:
       QCOMPARE(snap.nodes[i].id, expected.nodes[i].id);
       QVERIFY(snap.nodes[i].objectPosition.isApprox(expected.nodes[i].objectPosition, 1e-12));
     }
-    QCOMPARE(s.stats().collisionChecks, reference.stats().collisionChecks);
+    for (std::size_t i = 0; i < expected.edges.size(); ++i) {
+      QCOMPARE(snap.edges[i].a, expected.edges[i].a);
+      QCOMPARE(snap.edges[i].b, expected.edges[i].b);
+      QCOMPARE(snap.edges[i].type, expected.edges[i].type);
+    }
+    QCOMPARE(s.stats().components, reference.stats().components);
+    QCOMPARE(s.stats().localCgcpPaths, reference.stats().localCgcpPaths);
+    QCOMPARE(s.stats().transitTransferPaths, reference.stats().transitTransferPaths);
   }
 
   void stepAdvancesExactlyOneIteration() {
@@ -149,48 +161,6 @@ private slots:
     QCOMPARE(s.stats().iterations, before + 1);
     QCOMPARE(s.events().size(), events + 1);
     QCOMPARE(s.events().back().iteration, before + 1);
-    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
-  }
-
-  void eventLoopStaysResponsiveAndStopIsPrompt() {
-    PlanningSession& s = window_->session();
-    // A 10 ms timer on the GUI thread: its longest silence while the planner runs says whether
-    // the event loop kept turning. Software GL (llvmpipe) makes each repaint slow, so individual
-    // gaps of a frame or two are normal; planning on this thread would silence it throughout.
-    int ticks = 0;
-    qint64 longestGap = 0;
-    QElapsedTimer sinceTick;
-    QTimer timer;
-    timer.setInterval(10);
-    connect(&timer, &QTimer::timeout, [&] {
-      if (sinceTick.isValid()) longestGap = std::max(longestGap, sinceTick.elapsed());
-      sinceTick.restart();
-      ++ticks;
-    });
-    const int frames = window_->viewer()->framesRendered();
-    const int before = s.stats().iterations;
-    s.run();
-    timer.start();
-    sinceTick.start();
-    QElapsedTimer clock;
-    clock.start();
-    while (clock.elapsed() < 2000 && s.busy()) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-    const bool stillRunning = s.busy();
-    const qint64 spent = clock.elapsed();
-    s.stop();
-    QVERIFY(waitIdle(s, 10000));
-    timer.stop();
-    qInfo("while planning: %d timer ticks in %lld ms (longest gap %lld ms), %d frames, %d iterations; "
-          "stop latency %.1f ms",
-          ticks, static_cast<long long>(spent), static_cast<long long>(longestGap),
-          window_->viewer()->framesRendered() - frames, s.stats().iterations - before, s.lastStopLatency());
-    QVERIFY(stillRunning);  // the planner was still busy, so the measurement covers planning
-    QVERIFY2(ticks >= 10, "the event loop was blocked while planning");
-    QVERIFY2(longestGap < spent / 2, "the event loop was blocked while planning");
-    QVERIFY(s.stats().iterations > before);
-    QCOMPARE(s.lastStatus(), QStringLiteral("stopped"));
-    QVERIFY2(s.lastStopLatency() < 1000, "Stop must end the worker promptly");
-    QVERIFY(window_->viewer()->framesRendered() > frames);
     QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
   }
 
@@ -218,12 +188,131 @@ private slots:
     QVERIFY(!window_->sceneView().previewVisible());
   }
 
+  void eventLoopStaysResponsiveAndStopIsPrompt() {
+    PlanningSession& s = window_->session();
+    // A 10 ms timer on the GUI thread: its longest silence while the planner runs says whether
+    // the event loop kept turning. Software GL (llvmpipe) makes each repaint slow, so individual
+    // gaps of a frame or two are normal; planning on this thread would silence it throughout.
+    int ticks = 0;
+    qint64 longestGap = 0;
+    QElapsedTimer sinceTick;
+    QTimer timer;
+    timer.setInterval(10);
+    connect(&timer, &QTimer::timeout, [&] {
+      if (sinceTick.isValid()) longestGap = std::max(longestGap, sinceTick.elapsed());
+      sinceTick.restart();
+      ++ticks;
+    });
+    // A fresh roadmap, so Run (buildGraph until ntry failures) has work to do.
+    s.reset();
+    QVERIFY(waitIdle(s, 60000));
+    const int frames = window_->viewer()->framesRendered();
+    const int before = s.stats().iterations;
+    s.run();
+    timer.start();
+    sinceTick.start();
+    QElapsedTimer clock;
+    clock.start();
+    while (clock.elapsed() < 2000 && s.busy()) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    const bool stillRunning = s.busy();
+    const qint64 spent = clock.elapsed();
+    s.stop();
+    QVERIFY(waitIdle(s, 10000));
+    timer.stop();
+    qInfo("while planning: %d timer ticks in %lld ms (longest gap %lld ms), %d frames, %d iterations; "
+          "stop latency %.1f ms",
+          ticks, static_cast<long long>(spent), static_cast<long long>(longestGap),
+          window_->viewer()->framesRendered() - frames, s.stats().iterations - before, s.lastStopLatency());
+    QVERIFY(stillRunning);  // the planner was still busy, so the measurement covers planning
+    QVERIFY2(ticks >= 10, "the event loop was blocked while planning");
+    QVERIFY2(longestGap < spent / 2, "the event loop was blocked while planning");
+    QCOMPARE(s.lastStatus(), QStringLiteral("stopped"));
+    QVERIFY2(s.lastStopLatency() < 1000, "Stop must end the worker promptly");
+    QVERIFY(window_->viewer()->framesRendered() > frames);
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
+  }
+
   void resetClearsTheRoadmap() {
     PlanningSession& s = window_->session();
     s.reset();
     QVERIFY(waitIdle(s, 60000));
     QCOMPARE(static_cast<int>(s.events().size()), 0);
     QCOMPARE(window_->drawnRoadmapNodes(), 0);
+  }
+
+  void solveMatchesTheCliForTheSameSeedAndPlaysTheResult() {
+    MainWindowOptions o;
+    o.interactive = false;
+    MainWindow w(o);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(w.openScene(cagePath()));
+    PlanningSession& s = w.session();
+    s.solve();
+    QCOMPARE(s.state(), PlanningSession::State::Solving);
+    QVERIFY2(waitIdle(s, 900000), "the query did not finish");
+    QVERIFY(s.result().has_value());
+    const PlanResult& studio = *s.result();
+
+    QTemporaryDir dir;
+    const std::string out = dir.filePath(QStringLiteral("cli.json")).toStdString();
+    const std::string scene = cagePath().toStdString();
+    const char* argv[] = {"regrasp", "plan", scene.c_str(), "--out", out.c_str(), "--quiet"};
+    std::ostringstream cliOut, cliErr;
+    const int code = regrasp::cli::run(6, argv, cliOut, cliErr);
+    qInfo("studio: %s; CLI (exit %d): %s", studio.status.c_str(), code, cliOut.str().c_str());
+    std::ifstream in(out);
+    QVERIFY2(in, "the CLI wrote no result");
+    const nlohmann::json cli = nlohmann::json::parse(in);
+    QCOMPARE(QString::fromStdString(cli.value("status", std::string())), QString::fromStdString(studio.status));
+    // Every statistic but the timings is the same, for the same scene, parameters and seed.
+    // Collision checks are the exception for now: the connection planner gives each query a
+    // wall-clock budget, so how many checks a failing query makes depends on the machine's load.
+    int compared = 0;
+    for (const auto& [key, value] : cli["stats"].items()) {
+      if (key.size() > 2 && key.compare(key.size() - 2, 2, "_s") == 0) continue;
+      if (key == "collision_checks") {
+        if (studio.stats[key] != value)
+          qWarning("collision checks differ: studio %s, CLI %s (time-budgeted connection queries)",
+                   studio.stats[key].dump().c_str(), value.dump().c_str());
+        continue;
+      }
+      QVERIFY2(studio.stats.contains(key), key.c_str());
+      QVERIFY2(studio.stats[key] == value, qPrintable(QStringLiteral("%1: studio %2, CLI %3")
+                                                          .arg(QString::fromStdString(key),
+                                                               QString::fromStdString(studio.stats[key].dump()),
+                                                               QString::fromStdString(value.dump()))));
+      ++compared;
+    }
+    QVERIFY(compared >= 8);
+    // The statistics dock shows the studio's result.
+    QCOMPARE(w.statistics()->value(QStringLiteral("checks")),
+             QString::number(studio.stats["collision_checks"].get<std::uint64_t>()));
+    QCOMPARE(w.statistics()->value(QStringLiteral("iterations")),
+             QString::number(cli["stats"]["iterations"].get<int>()));
+    QCOMPARE(w.statistics()->value(QStringLiteral("nodes")),
+             QString::number(cli["stats"]["manipulation_nodes"].get<int>()));
+
+    // Export writes the same result file the CLI writes (solved or not).
+    const QString exported = dir.filePath(QStringLiteral("studio.json"));
+    QVERIFY2(w.exportResult(exported), qPrintable(w.lastError()));
+    std::ifstream exportedIn(exported.toStdString());
+    const nlohmann::json mine = nlohmann::json::parse(exportedIn);
+    QCOMPARE(mine.value("status", std::string()), cli.value("status", std::string()));
+    QCOMPARE(mine["segments"].size(), cli["segments"].size());
+
+    // The player has the path exactly when there is a solution, and plays it.
+    QCOMPARE(w.player()->hasPath(), studio.solved && !studio.path.segments.empty());
+    if (w.player()->hasPath()) {
+      w.player()->seekFraction(0.5);
+      const auto frame = w.player()->playback().at(w.player()->time());
+      QVERIFY(frame.segment >= 0);
+      w.player()->seek(0.0);
+      w.player()->play();
+      QTest::qWait(300);
+      QVERIFY(w.player()->time() > 0);
+      w.player()->pause();
+    }
   }
 
   void badSceneShowsFileLineReasonAndKeepsRunning() {

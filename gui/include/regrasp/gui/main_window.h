@@ -103,7 +103,7 @@ private:
   QString lastError_;
 
   QAction *openAct_, *reloadAct_, *exportAct_, *screenshotAct_, *quitAct_;
-  QAction *runAct_, *pauseAct_, *stepAct_, *stopAct_, *resetAct_, *solveAct_, *planAct_;
+  QAction *runAct_, *pauseAct_, *stepAct_, *stopAct_, *resetAct_, *solveAct_;
   QAction *fitAct_, *gridAct_, *goalAct_, *roadmapAct_, *edgesAct_, *objectPointsAct_,
       *toolPointsAct_, *roleColorsAct_, *collisionAct_;
 };

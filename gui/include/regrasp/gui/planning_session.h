@@ -32,12 +32,11 @@ public:
   ~PlannerWorker() override;
 
   void reset(int generation, std::shared_ptr<const Scene> scene, PlannerSettings settings);
-  /// `count` iterations, or with count < 0 until ntry consecutive failures (Visibility-PRM's
-  /// coverage criterion), the time limit, or `stop`.
+  /// `count` EXPAND_MANIP_GRAPH iterations; with count < 0, buildGraph until ntry consecutive
+  /// failures (Visibility-PRM's coverage criterion), the time limit, or `stop`.
   void expand(int generation, int count, StopCondition stop);
-  /// Like `regrasp plan`: buildGraph until start and goal connect, then the query.
-  void plan(int generation, StopCondition stop);
-  /// The query on the current roadmap.
+  /// The planner's query (§5.3.4): it first expands the roadmap until start and goal connect,
+  /// then transforms and smooths the path. From a fresh planner this is exactly `regrasp plan`.
   void solve(int generation, StopCondition stop);
 
 signals:
@@ -50,6 +49,9 @@ signals:
 
 private:
   class Observer;
+  /// Makes `stop` (and, with timeLimit > 0, a deadline) the current command's condition.
+  void arm(const StopCondition& stop, double timeLimit);
+  void disarm();
   bool ensurePlanner(int generation);
   void observed(const ExpansionEvent& event);
   void flush(int generation, bool force);
@@ -63,6 +65,13 @@ private:
   QElapsedTimer sinceReport_;
   int generation_ = 0;
   bool observing_ = false;  // record observer events (buildGraph) but not expand()'s own
+  // The condition handed to the planner. The planner keeps the last one it was given and polls it
+  // inside later expand() calls too, so it must read "go on" once the command is over: it
+  // forwards to the current command's condition while one is armed, and is false otherwise.
+  StopCondition plannerStop_;
+  std::optional<StopCondition> armed_;
+  std::optional<Stopwatch> armedClock_;
+  double armedLimit_ = 0.0;
 };
 
 /// The studio's handle on the planner: owns the worker thread, keeps the event log, the latest
@@ -92,8 +101,7 @@ public:
   void pause();          // ends a run after the current iteration; run() resumes
   void stop();           // ends any command (expansion or query) after the current iteration
   void reset();          // drops roadmap, log and result; a new planner with settings()
-  void solve();          // query on the current roadmap
-  void plan();           // build until solvable, then query (what `regrasp plan` does)
+  void solve();          // expand until start and goal connect, then the query (`regrasp plan`)
 
   State state() const { return state_; }
   bool busy() const { return inFlight_ > 0; }
