@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -114,6 +115,54 @@ VectorX fromOmpl(const ob::State* s, int dof) {
   return q;
 }
 
+/// R^n with the robot's own joint semantics: continuous variables wrap (distance and
+/// interpolation along the shortest angle, as RobotModel does), so OMPL's RRTConnect moves
+/// through the same joint space as ours.
+class JointStateSpace : public ob::RealVectorStateSpace {
+public:
+  explicit JointStateSpace(const RobotModel& robot) : ob::RealVectorStateSpace(robot.dof()) {
+    ob::RealVectorBounds bounds(robot.dof());
+    for (int i = 0; i < robot.dof(); ++i) {
+      const Variable& v = robot.variables()[i];
+      bounds.setLow(i, v.continuous ? -kPi : v.lower);
+      bounds.setHigh(i, v.continuous ? kPi : v.upper);
+      continuous_.push_back(v.continuous);
+    }
+    setBounds(bounds);
+  }
+  double distance(const ob::State* a, const ob::State* b) const override {
+    const double* x = a->as<StateType>()->values;
+    const double* y = b->as<StateType>()->values;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < continuous_.size(); ++i) {
+      const double d = continuous_[i] ? wrapAngle(y[i] - x[i]) : y[i] - x[i];
+      sum += d * d;
+    }
+    return std::sqrt(sum);
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
+    const double* x = from->as<StateType>()->values;
+    const double* y = to->as<StateType>()->values;
+    double* out = state->as<StateType>()->values;
+    for (std::size_t i = 0; i < continuous_.size(); ++i)
+      out[i] = continuous_[i] ? wrapAngle(x[i] + t * wrapAngle(y[i] - x[i])) : x[i] + t * (y[i] - x[i]);
+  }
+  void enforceBounds(ob::State* state) const override {
+    double* v = state->as<StateType>()->values;
+    for (std::size_t i = 0; i < continuous_.size(); ++i)
+      v[i] = continuous_[i] ? wrapAngle(v[i]) : std::clamp(v[i], getBounds().low[i], getBounds().high[i]);
+  }
+  bool satisfiesBounds(const ob::State* state) const override {
+    const double* v = state->as<StateType>()->values;
+    for (std::size_t i = 0; i < continuous_.size(); ++i)
+      if (!continuous_[i] && (v[i] < getBounds().low[i] - 1e-12 || v[i] > getBounds().high[i] + 1e-12)) return false;
+    return true;
+  }
+
+private:
+  std::vector<bool> continuous_;
+};
+
 /// OMPL's motion check through regrasp's segmentValid. Like OMPL's DiscreteMotionValidator it
 /// also checks the motion's end state, which RRTConnect relies on for its start tree.
 class SegmentMotionValidator : public ob::MotionValidator {
@@ -149,14 +198,7 @@ Run solveOmpl(const Scene& scene, const ConnectionQuery& q, CollisionContext& ct
               const PlannerSettings& settings, std::vector<VectorX>& path) {
   const RobotModel& robot = scene.robot;
   const int dof = robot.dof();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(dof);
-  ob::RealVectorBounds bounds(dof);
-  for (int i = 0; i < dof; ++i) {
-    const Variable& v = robot.variables()[i];
-    bounds.setLow(i, v.continuous ? -kPi : v.lower);
-    bounds.setHigh(i, v.continuous ? kPi : v.upper);
-  }
-  space->setBounds(bounds);
+  auto space = std::make_shared<JointStateSpace>(robot);
   og::SimpleSetup ss(space);
   const ObjectState object = q.object;
   ss.setStateValidityChecker([&ctx, object, dof](const ob::State* s) { return ctx.valid(fromOmpl(s, dof), object); });

@@ -194,8 +194,8 @@ struct ConnectionPlanner::Impl {
   }
 
   // Start and goal, and their escape configurations, are linked to their k nearest roadmap
-  // nodes and to each other; the links are checked only when the search wants them, like
-  // every other edge.
+  // nodes, the escapes to each other (start and goal already are); the links are checked only
+  // when the search wants them, like every other edge.
   void connectQuery() {
     const int k = std::max(1, settings.staticRoadmapNeighbors);
     for (int end : {startNode(), goalNode()}) {
@@ -209,7 +209,6 @@ struct ConnectionPlanner::Impl {
         nodeLabel[e] = NodeLabel::Invalid;
       }
     }
-    addQueryEdge(startNode(), goalNode());
     if (nodeLabel[escapeNode(startNode())] != NodeLabel::Invalid && nodeLabel[escapeNode(goalNode())] != NodeLabel::Invalid)
       addQueryEdge(escapeNode(startNode()), escapeNode(goalNode()));
   }
@@ -520,6 +519,17 @@ struct ConnectionPlanner::Impl {
     resetQuery();
     nodeLabel[startNode()] = NodeLabel::Valid;
     nodeLabel[goalNode()] = NodeLabel::Valid;
+    // The straight motion first: when free nothing beats it, and when blocked bisection usually
+    // says so in a few checks (its label then stays known to the search).
+    addQueryEdge(startNode(), goalNode());
+    const int direct = roadmap.edgeCount();
+    beginEdge(direct);
+    advanceEdge(direct, std::numeric_limits<std::size_t>::max());
+    if (edgeLabel[direct] == EdgeLabel::Free) {
+      result.path = {from, to};
+      result.status = ConnectionStatus::Solved;
+      return finish();
+    }
     connectQuery();
     if (solveOnRoadmap(stop)) return finish();
     // No path even through blocked edges: the roadmap misses this query, plain RRT-Connect.
