@@ -3,4 +3,5 @@ regrasp_test(test_connect
   connect/test_nearest_neighbors.cpp
   connect/test_rrt_connect.cpp
   connect/test_connection_planner.cpp
+  connect/test_cli_bench_connect.cpp
 )
