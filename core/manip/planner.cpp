@@ -36,7 +36,10 @@ constexpr int kMidBranches = 1;            // IK branches of an intermediate nod
 constexpr int kAnchorDraws = 12;           // grasp (or placement) draws per query state
 constexpr int kAnchorsPerState = 4;        // anchors kept per query state
 constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
-constexpr double kQueryBudget = 0.15;      // s per transit / transfer query while expanding
+// s per transit / transfer query while expanding: a safety net only. The iteration bounds end
+// queries first; a tight wall-clock bound made the same seed give different graphs on a loaded
+// or slower machine (docs/reliability.md, determinism).
+constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
 
@@ -60,7 +63,8 @@ struct ManipulationPlanner::Impl {
   Stopwatch clock;
   double cgcpTime = 0, connectionTime = 0;
   std::uint64_t transitTransferPaths = 0;
-  int iterations = 0, consecutiveFailures = 0, triesForLastNode = 1;
+  int iterations = 0, consecutiveFailures = 0;
+  int samplesForLastGuard = 1, samplesSinceGuard = 0;  // for the coverage estimate
   bool roadmapReady = false, anchorsReady = false;
   std::vector<int> startAnchors, goalAnchors;
   std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
@@ -312,16 +316,20 @@ struct ManipulationPlanner::Impl {
     if (anchorsReady) return;
     anchorsReady = true;
     stage("query anchors");
+    problem.clear();
     anchorState(scene->start, true, startAnchors);
     if (!stop()) anchorState(scene->goal, false, goalAnchors);
   }
 
   void anchorState(const ManipulationState& s, bool isStart, std::vector<int>& anchors) {
     const bool placed = s.mode == ManipulationState::Mode::Placed;
+    const SamplerCounters before = sampler.counters();
+    int draws = 0, closed = 0;  // closed: the chain closed, but no transit/transfer reached it
     std::uniform_int_distribution<int> pickG(0, static_cast<int>(scene->grasps.size()) - 1);
     std::uniform_int_distribution<int> pickP(0, static_cast<int>(scene->placements.size()) - 1);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int draw = 0; draw < kAnchorDraws && static_cast<int>(anchors.size()) < kAnchorsPerState && !stop(); ++draw) {
+      ++draws;
       CgcpConfig c;
       if (placed) {
         c.placement = s.domain;
@@ -337,6 +345,7 @@ struct ManipulationPlanner::Impl {
         c.qPlace = ch.lower() + (ch.upper() - ch.lower()).cwiseProduct(VectorX::NullaryExpr(ch.dimension(), [&] { return unit(rng); }));
       }
       for (const CgcpConfig& a : intermediates(c.grasp, c.qGrasp, c.placement, c.qPlace, s.robot)) {
+        ++closed;
         std::optional<Segment> link;
         if (placed)
           link = isStart ? transit(s.robot, -1, a.q, a.grasp, s.domain, s.params, false)
@@ -355,6 +364,25 @@ struct ManipulationPlanner::Impl {
         anchorLinks[id] = std::move(*link);
         break;
       }
+    }
+    // Why the query state cannot join the graph, from the sampler's counts over these draws.
+    if (anchors.empty() && !stop()) {
+      const SamplerCounters& after = sampler.counters();
+      std::string classes;
+      if (placed)
+        for (const auto& g : scene->grasps) classes += (classes.empty() ? "" : ", ") + g.name;
+      else
+        for (const auto& p : scene->placements) classes += (classes.empty() ? "" : ", ") + p.name;
+      const auto reach = (after.unreachable + after.activeRejected) - (before.unreachable + before.activeRejected);
+      const auto ik = after.ikFailed - before.ikFailed;
+      const auto colliding = after.draws - before.draws - reach - ik - static_cast<std::uint64_t>(closed);
+      problem += std::string(problem.empty() ? "" : "; ") + "query anchors: no CG∩CP configuration at the " +
+                 (isStart ? "start" : "goal") + " (object " + (placed ? "on placement '" + scene->placements[s.domain].name
+                                                                     : "in grasp '" + scene->grasps[s.domain].name) +
+                 "') joins the graph: of " + std::to_string(draws) + " " + (placed ? "grasp" : "placement") + " draws (" +
+                 classes + "), " + std::to_string(reach) + " out of the arm's reach, " + std::to_string(ik) +
+                 " without an IK solution, " + std::to_string(colliding) + " only in collision, " + std::to_string(closed) +
+                 " closed without a " + (placed ? "transit" : "transfer") + " path";
     }
   }
 
@@ -438,9 +466,9 @@ struct ManipulationPlanner::Impl {
     const CgcpConfig q = draws[std::uniform_int_distribution<std::size_t>(0, draws.size() - 1)(rng)];
     ev.sample = q;
     // ADJACENCY_CHOICE: Prob(Type1) = alpha (1 - cov). Visibility-PRM's coverage estimate: when
-    // the last node took M tries to add, about 1/M of the space is still unseen; the running
-    // streak of failures counts as M once it is longer.
-    const int tries = std::max(triesForLastNode, consecutiveFailures + 1);
+    // the last guard took M samples to find, about 1/M of the space is still unseen by the
+    // roadmap; the samples drawn since the last guard count as M once they are more.
+    const int tries = std::max(samplesForLastGuard, samplesSinceGuard + 1);
     const double cov = 1.0 - 1.0 / tries;
     const double pType1 = settings.alpha * (1.0 - cov);
     ev.adjacency = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < pType1 ? Adjacency::Type1 : Adjacency::Type2;
@@ -450,6 +478,7 @@ struct ManipulationPlanner::Impl {
     if (stop() && links.size() <= 1) {
       return finish(ExpansionEvent::Outcome::Rejected);
     }
+    ++samplesSinceGuard;
     if (links.size() == 1) {
       ++consecutiveFailures;
       return finish(ExpansionEvent::Outcome::Rejected);
@@ -457,7 +486,10 @@ struct ManipulationPlanner::Impl {
     for (const auto& e : links) ev.mergedComponents.push_back(graph.component(e.b));
     const bool connector = !links.empty();
     ev.node = addNode(q, connector ? MgNode::Role::Connector : MgNode::Role::Guard, links);
-    triesForLastNode = consecutiveFailures + 1;
+    if (!connector) {
+      samplesForLastGuard = samplesSinceGuard;
+      samplesSinceGuard = 0;
+    }
     consecutiveFailures = 0;
     return finish(connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
   }
@@ -604,6 +636,9 @@ struct ManipulationPlanner::Impl {
   PlannerStatus build(const StopCondition& until, bool untilSolvable) {
     stop = until;
     ensureAnchors();
+    // Anchors are drawn once per query: without one at the start or the goal, no expansion can
+    // connect them.
+    if (untilSolvable && !problem.empty()) return PlannerStatus::NotConnected;
     while (!stop()) {
       if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
       if (consecutiveFailures >= settings.ntry) return PlannerStatus::Exhausted;
@@ -631,13 +666,11 @@ struct ManipulationPlanner::Impl {
     stage("expanding");
     const PlannerStatus built = build(until, true);
     if (built != PlannerStatus::Solved) {
-      std::string why;
-      if (startAnchors.empty()) why = "no CG∩CP configuration at the start could be reached by a transit or transfer path; ";
-      if (goalAnchors.empty()) why += "no CG∩CP configuration at the goal could be reached; ";
+      std::string why = built == PlannerStatus::NotConnected ? problem : "";
       if (built == PlannerStatus::Exhausted)
         why += "roadmap expansion: " + std::to_string(settings.ntry) + " consecutive failed expansions (coverage " +
                std::to_string(1.0 - 1.0 / settings.ntry) + ") with start and goal in different components";
-      else
+      else if (built != PlannerStatus::NotConnected)
         why += std::string("roadmap expansion: ") + (built == PlannerStatus::Aborted ? "stopped" : "time limit reached") +
                " before start and goal were connected (" + std::to_string(graph.componentCount()) + " components, " +
                std::to_string(graph.nodes().size()) + " nodes)";
