@@ -344,6 +344,23 @@ void printSummary(std::ostream& out, const std::vector<RunRecord>& records, cons
         << std::fixed << std::setprecision(0) << 100.0 * solved / static_cast<double>(rows.size()) << " %), " << valid
         << " paths valid\n";
     out.unsetf(std::ios::floatfield);
+    std::map<std::string, int> failures;
+    for (const RunRecord* r : rows)
+      if (!r->solved) ++failures[r->status];
+    auto printFailures = [&]() {
+      if (failures.empty()) return;
+      out << "    failures:";
+      for (const auto& [status, n] : failures) out << " " << status << " x" << n;
+      out << "\n";
+    };
+    if (solved == 0) {
+      // No statistics over solved runs: say how long the failures took instead.
+      std::vector<double> wall;
+      for (const RunRecord* r : rows) wall.push_back(r->wallTime);
+      out << "    no solved run; median wall time " << cell(median(wall), false) << " s over all runs\n";
+      printFailures();
+      continue;
+    }
     out << "    " << std::left << std::setw(24) << "statistic" << std::right << std::setw(12) << "median" << std::setw(12)
         << "min" << std::setw(12) << "max" << "\n";
     auto line = [&](const std::string& name, bool integer, auto value) {
@@ -359,14 +376,7 @@ void printSummary(std::ostream& out, const std::vector<RunRecord>& records, cons
     for (const Column& c : kStatColumns)
       line(c.name, c.kind == Column::Kind::Integer, [&](const RunRecord& r) { return r.stat(c.name); });
     // Failures, by status, so a low success rate says why.
-    std::map<std::string, int> failures;
-    for (const RunRecord* r : rows)
-      if (!r->solved) ++failures[r->status];
-    if (!failures.empty()) {
-      out << "    failures:";
-      for (const auto& [status, n] : failures) out << " " << status << " x" << n;
-      out << "\n";
-    }
+    printFailures();
   }
 }
 
