@@ -8,20 +8,6 @@
 using namespace regrasp;
 using namespace regrasp::test;
 
-namespace {
-
-int runCli(const std::vector<std::string>& args, std::string* out = nullptr, std::string* err = nullptr) {
-  std::vector<const char*> argv{"regrasp"};
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream o, e;
-  const int code = cli::run(static_cast<int>(argv.size()), argv.data(), o, e);
-  if (out) *out = o.str();
-  if (err) *err = e.str();
-  return code;
-}
-
-}  // namespace
-
 TEST(CliInfo, CageIsValid) {
   std::string out;
   EXPECT_EQ(runCli({"info", sourcePath("scenes/cage/scene.yaml")}, &out), 0);

@@ -4,7 +4,11 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli.h"
 
 namespace regrasp::test {
 
@@ -31,6 +35,17 @@ inline std::string writeTemp(const std::string& name, const std::string& text) {
   const std::string path = dir + name;
   std::ofstream(path) << text;
   return path;
+}
+
+/// Runs `regrasp ARGS...` in-process; returns the exit code and captures stdout / stderr.
+inline int runCli(const std::vector<std::string>& args, std::string* out = nullptr, std::string* err = nullptr) {
+  std::vector<const char*> argv{"regrasp"};
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream o, e;
+  const int code = cli::run(static_cast<int>(argv.size()), argv.data(), o, e);
+  if (out) *out = o.str();
+  if (err) *err = e.str();
+  return code;
 }
 
 inline std::string readFile(const std::string& path) {

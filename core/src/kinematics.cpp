@@ -1,6 +1,7 @@
 #include "regrasp/kinematics.h"
 
 #include <stdexcept>
+#include <tuple>
 
 namespace regrasp {
 
@@ -76,13 +77,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
     int var = j.firstVariable;
     double scale = 1.0;
     if (j.mimicJoint >= 0) {
-      int src = ji;
-      while (joints[src].mimicJoint >= 0) {
-        scale *= joints[src].mimicMultiplier;
-        src = joints[src].mimicJoint;
-      }
-      if (joints[src].variableCount != 1) continue;
-      var = joints[src].firstVariable;
+      std::tie(var, scale) = model.mimicSource(ji);
+      if (var < 0) continue;
     }
     switch (j.type) {
       case JointType::Fixed: break;

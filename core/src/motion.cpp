@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <tuple>
 
 namespace regrasp {
 
@@ -66,13 +67,9 @@ MotionMetric::MotionMetric(const Scene& scene) : model_(scene.robot) {
       int var = j.firstVariable;
       double scale = 1.0;
       if (j.mimicJoint >= 0) {
-        int src = static_cast<int>(ji);
-        while (joints[src].mimicJoint >= 0) {
-          scale *= std::abs(joints[src].mimicMultiplier);
-          src = joints[src].mimicJoint;
-        }
-        if (joints[src].variableCount != 1) continue;
-        var = joints[src].firstVariable;
+        std::tie(var, scale) = m.mimicSource(static_cast<int>(ji));
+        if (var < 0) continue;
+        scale = std::abs(scale);
       }
       switch (j.type) {
         case JointType::Fixed: break;

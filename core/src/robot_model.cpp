@@ -340,6 +340,17 @@ std::vector<int> RobotModel::chainVariables(int link) const {
   return out;  // variables are numbered parents-first, so this is root-to-tip order
 }
 
+std::pair<int, double> RobotModel::mimicSource(int joint) const {
+  double scale = 1.0;
+  int src = joint;
+  for (int depth = 0; joints_[src].mimicJoint >= 0 && depth < 16; ++depth) {
+    scale *= joints_[src].mimicMultiplier;
+    src = joints_[src].mimicJoint;
+  }
+  if (joints_[src].mimicJoint >= 0 || joints_[src].variableCount != 1) return {-1, 0.0};
+  return {joints_[src].firstVariable, scale};
+}
+
 bool RobotModel::linkMovesWith(int link, int variable) const { return movesWith_[link][variable]; }
 
 bool RobotModel::adjacent(int a, int b) const {

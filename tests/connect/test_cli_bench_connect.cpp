@@ -8,20 +8,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "test_support.h"
 #include "connect_fixtures.h"
 
 namespace regrasp {
 namespace {
 
-int runCli(const std::vector<std::string>& args, std::string* out = nullptr, std::string* err = nullptr) {
-  std::vector<const char*> argv{"regrasp"};
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream o, e;
-  const int code = cli::run(static_cast<int>(argv.size()), argv.data(), o, e);
-  if (out) *out = o.str();
-  if (err) *err = e.str();
-  return code;
-}
+using test::runCli;
+
 
 TEST(CliBenchConnect, WritesTheThreePlannersSideBySide) {
   const std::string scene = testing::cageScene();

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "regrasp/geometry.h"
@@ -90,6 +91,9 @@ public:
   std::vector<int> chainVariables(int link) const;
   /// Links whose poses change with variable v (the subtree below its joint).
   bool linkMovesWith(int link, int variable) const;
+  /// The variable that ultimately drives 1-DoF joint `joint` through mimic chains, and the
+  /// product of their multipliers; {-1, 0} for joints driven by no single variable.
+  std::pair<int, double> mimicSource(int joint) const;
   /// True when two links are joined by one joint (or through fixed joints only).
   bool adjacent(int a, int b) const;
 
