@@ -19,20 +19,30 @@ class ProgressLine : public PlannerObserver {
 public:
   explicit ProgressLine(std::ostream& out) : out_(out) {}
   void onExpansion(const ExpansionEvent& e) override {
-    if (e.elapsed - last_ < 0.1) return;
-    last_ = e.elapsed;
-    out_ << "\r  [" << stage_ << "] iteration " << e.iteration << "  nodes " << e.nodesAfter << "  components "
-         << e.componentsAfter << "  " << std::fixed << std::setprecision(1) << e.elapsed << " s   " << std::flush;
-    drawn_ = true;
+    iteration_ = e.iteration;
+    nodes_ = e.nodesAfter;
+    components_ = e.componentsAfter;
+    if (clock_.seconds() - last_ >= 0.1) draw();
   }
-  void onStage(const std::string& stage) override { stage_ = stage; }
+  void onStage(const std::string& stage) override {
+    stage_ = stage;
+    draw();
+  }
   void finish() {
     if (drawn_) out_ << "\r" << std::string(78, ' ') << "\r" << std::flush;
   }
 
 private:
+  void draw() {
+    last_ = clock_.seconds();
+    out_ << "\r  [" << stage_ << "] iteration " << iteration_ << "  nodes " << nodes_ << "  components " << components_
+         << "  " << std::fixed << std::setprecision(1) << last_ << " s      " << std::flush;
+    drawn_ = true;
+  }
   std::ostream& out_;
+  Stopwatch clock_;
   std::string stage_ = "start";
+  int iteration_ = 0, nodes_ = 0, components_ = 0;
   double last_ = -1.0;
   bool drawn_ = false;
 };
