@@ -25,9 +25,9 @@ Rgba hsv(float h, float s, float v) {
 }  // namespace
 
 Rgba componentColor(int key) {
-  // Start at a green-cyan so the first component does not clash with the orange object.
+  // Start at gold: apart from the orange-red object, the green goal ghost and the cyan preview.
   const double golden = 0.618033988749895;
-  double h = std::fmod(0.36 + golden * static_cast<double>(key < 0 ? -key : key), 1.0);
+  double h = std::fmod(0.12 + golden * static_cast<double>(key < 0 ? -key : key), 1.0);
   // Alternate brightness a little as well so close hues still separate.
   const float v = (key % 2 == 0) ? 0.98f : 0.82f;
   return hsv(static_cast<float>(h), 0.80f, v);

@@ -10,6 +10,7 @@
 #include <QStringList>
 #include <QTableView>
 #include <QVBoxLayout>
+#include <algorithm>
 
 namespace regrasp::gui {
 
@@ -122,7 +123,15 @@ EventLog::EventLog(const std::vector<ExpansionEvent>& events, QWidget* parent)
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->verticalHeader()->hide();
   table_->verticalHeader()->setDefaultSectionSize(20);
-  table_->horizontalHeader()->setStretchLastSection(true);
+  // Columns as wide as their widest likely content (measuring every row would not scale to
+  // long runs); the merged-components list takes the rest.
+  const QFontMetrics fm(table_->font());
+  const char* widest[] = {"99999", "Type2", "connector", "9999", "99", "", "9999", "999", "9999.999"};
+  for (int c = 0; c < EventLogModel::ColumnCount; ++c) {
+    const QString header = model_->headerData(c, Qt::Horizontal, Qt::DisplayRole).toString();
+    table_->setColumnWidth(c, std::max(fm.horizontalAdvance(header), fm.horizontalAdvance(QLatin1String(widest[c]))) + 24);
+  }
+  table_->horizontalHeader()->setSectionResizeMode(EventLogModel::Merged, QHeaderView::Stretch);
   table_->setAlternatingRowColors(true);
   addedOnly_ = new QCheckBox(tr("Only steps that added a node"), this);
   follow_ = new QCheckBox(tr("Follow"), this);

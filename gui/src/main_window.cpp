@@ -14,6 +14,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QVBoxLayout>
@@ -111,6 +112,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     highlight_.clear();
     view_->clearPreview();
     player_->clear(tr("No solution yet: grow a roadmap (Run, Step) and Solve (F6)."));
+    traces_ = {};
+    view_->setPathTrace({}, {});
     view_->showStart();
     redrawRoadmap();
     parameters_->setPendingReset(false);
@@ -146,17 +149,26 @@ void MainWindow::buildDocks() {
   tree_ = new SceneTree(this);
   auto* treeDock = dock(tr("Scene"), QStringLiteral("sceneDock"), tree_, Qt::LeftDockWidgetArea);
   parameters_ = new ParameterPanel(this);
-  auto* paramDock = dock(tr("Planner"), QStringLiteral("plannerDock"), parameters_, Qt::LeftDockWidgetArea);
+  auto* paramScroll = new QScrollArea(this);
+  paramScroll->setWidget(parameters_);
+  paramScroll->setWidgetResizable(true);
+  paramScroll->setFrameShape(QFrame::NoFrame);
+  paramScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  auto* paramDock = dock(tr("Planner"), QStringLiteral("plannerDock"), paramScroll, Qt::LeftDockWidgetArea);
   splitDockWidget(treeDock, paramDock, Qt::Vertical);
   stats_ = new StatsPanel(this);
-  dock(tr("Statistics"), QStringLiteral("statsDock"), stats_, Qt::RightDockWidgetArea);
+  auto* statsDock = dock(tr("Statistics"), QStringLiteral("statsDock"), stats_, Qt::RightDockWidgetArea);
   player_ = new PathPlayer(this);
   auto* playerDock = dock(tr("Path player"), QStringLiteral("playerDock"), player_, Qt::RightDockWidgetArea);
   eventLog_ = new EventLog(session_->events(), this);
-  dock(tr("Event log"), QStringLiteral("eventDock"), eventLog_, Qt::BottomDockWidgetArea);
-  resizeDocks({treeDock, paramDock}, {380, 300}, Qt::Vertical);
-  resizeDocks({treeDock}, {340}, Qt::Horizontal);
-  resizeDocks({playerDock}, {380}, Qt::Horizontal);
+  auto* eventDock = dock(tr("Event log"), QStringLiteral("eventDock"), eventLog_, Qt::BottomDockWidgetArea);
+  // Side docks run the full height; the event log sits under the 3D view only.
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  resizeDocks({treeDock, paramDock}, {330, 570}, Qt::Vertical);
+  resizeDocks({statsDock, playerDock}, {500, 400}, Qt::Vertical);
+  resizeDocks({treeDock, playerDock}, {360, 390}, Qt::Horizontal);
+  resizeDocks({eventDock}, {230}, Qt::Vertical);
 
   connect(tree_, &SceneTree::layerToggled, this, [this](Layer l, bool on) {
     view_->setLayerVisible(l, on);
@@ -270,13 +282,15 @@ void MainWindow::buildActions() {
   gridAct_ = toggle(tr("Floor &Grid"), settings_.value(QStringLiteral("view/grid")).toBool());
   goalAct_ = toggle(tr("&Goal Ghost"), settings_.value(QStringLiteral("view/goalGhost")).toBool());
   roadmapAct_ = toggle(tr("&Roadmap"), true);
+  pathAct_ = toggle(tr("Solution &Path"), true);
+  pathAct_->setToolTip(tr("The solution's traces: the object while carried, the tool while the gripper is empty"));
   edgesAct_ = toggle(tr("Roadmap &Edges"), style_.edges);
   objectPointsAct_ = toggle(tr("Roadmap at &Object Position"), style_.objectPoints);
   toolPointsAct_ = toggle(tr("Roadmap at &Tool Position"), style_.toolPoints);
   roleColorsAct_ = toggle(tr("&Colour by Role"), settings_.value(QStringLiteral("view/roleColors")).toBool());
   roleColorsAct_->setToolTip(tr("Robot, obstacles and object in the studio's colours instead of the files'"));
   collisionAct_ = toggle(tr("Co&llision Geometry"), settings_.value(QStringLiteral("view/collisionGeometry")).toBool());
-  for (QAction* a : {gridAct_, goalAct_, roadmapAct_, edgesAct_, objectPointsAct_, toolPointsAct_})
+  for (QAction* a : {gridAct_, goalAct_, roadmapAct_, edgesAct_, objectPointsAct_, toolPointsAct_, pathAct_})
     viewMenu->addAction(a);
   viewMenu->addSeparator();
   viewMenu->addAction(roleColorsAct_);
@@ -291,6 +305,10 @@ void MainWindow::buildActions() {
   connect(goalAct_, &QAction::toggled, this, [this](bool on) {
     view_->setLayerVisible(Layer::Goal, on);
     settings_.setValue(QStringLiteral("view/goalGhost"), on);
+    viewer_->update();
+  });
+  connect(pathAct_, &QAction::toggled, this, [this](bool on) {
+    view_->setLayerVisible(Layer::Path, on);
     viewer_->update();
   });
   connect(roadmapAct_, &QAction::toggled, this, [this](bool on) {
@@ -445,6 +463,8 @@ void MainWindow::rebuildView() {
   view_->setLayerVisible(Layer::Grid, gridAct_->isChecked());
   view_->setLayerVisible(Layer::Goal, goalAct_->isChecked());
   view_->setLayerVisible(Layer::Roadmap, roadmapAct_->isChecked());
+  view_->setLayerVisible(Layer::Path, pathAct_->isChecked());
+  view_->setPathTrace(traces_.transfer, traces_.transit);
   onEventSelected(selectedEvent_);
   redrawRoadmap();
   if (player_->hasPath()) player_->seek(player_->time());
@@ -531,9 +551,13 @@ void MainWindow::onSolved() {
   if (r->solved && !r->path.segments.empty()) {
     view_->clearPreview();
     player_->setPath(*scene_, r->path, status);
+    traces_ = player_->playback().traces();
   } else {
     player_->clear(status);
+    traces_ = {};
   }
+  view_->setPathTrace(traces_.transfer, traces_.transit);
+  viewer_->update();
   updateActions();
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "regrasp/kinematics.h"
+
 namespace regrasp::gui {
 
 PathPlayback::PathPlayback(const Scene& scene, const ManipulationPath& path, Options options)
@@ -70,6 +72,33 @@ PathPlayback::Frame PathPlayback::at(double t) const {
   f.kind = segment.kind;
   f.object = objectPose(segment, f.q);
   return f;
+}
+
+}  // namespace regrasp::gui
+
+namespace regrasp::gui {
+
+PathPlayback::Traces PathPlayback::traces(int samples) const {
+  Traces out;
+  if (segments_.empty()) return out;
+  samples = std::max(2, samples);
+  KinematicsData kin(scene_->robot);
+  for (const Timed& seg : segments_) {
+    std::vector<Vec3> line;
+    const bool transfer = path_.segments[static_cast<std::size_t>(seg.segment)].kind == Segment::Kind::Transfer;
+    for (int k = 0; k < samples; ++k) {
+      const double t = seg.start + (seg.end - seg.start) * k / (samples - 1);
+      const Frame f = at(std::min(t, seg.end - 1e-9 * (seg.end - seg.start)));
+      if (transfer) {
+        line.push_back(f.object.translation());
+      } else {
+        forwardKinematics(scene_->robot, scene_->robotBase, f.q, kin);
+        line.push_back((kin.linkPoses[static_cast<std::size_t>(scene_->endEffector)] * scene_->tool).translation());
+      }
+    }
+    (transfer ? out.transfer : out.transit).push_back(std::move(line));
+  }
+  return out;
 }
 
 }  // namespace regrasp::gui

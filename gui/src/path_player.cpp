@@ -18,7 +18,7 @@ constexpr int kScrubSteps = 1000;
 
 QString params(const VectorX& p) {
   QStringList parts;
-  for (int i = 0; i < p.size(); ++i) parts << QString::number(p[i], 'f', 3);
+  for (int i = 0; i < p.size(); ++i) parts << QString::number(p[i], 'f', 2);
   return parts.join(QStringLiteral(", "));
 }
 
@@ -98,20 +98,25 @@ void PathPlayer::fillSegments(const Scene& scene, const ManipulationPath& path) 
     if (i > 0 && path.segments[i - 1].kind != seg.kind) {
       // The event between two segments: grasp before a transfer, release after it.
       auto* ev = new QListWidgetItem(
-          transfer ? tr("    ✋ grasp  %1 (%2)").arg(domainName(scene, seg), params(seg.params))
-                   : tr("    ↓ release onto %1 (%2)").arg(domainName(scene, seg), params(seg.params)),
+          transfer ? tr("    ↑ grasp: %1 (%2)").arg(domainName(scene, seg), params(seg.params))
+                   : tr("    ↓ release on %1 (%2)").arg(domainName(scene, seg), params(seg.params)),
           segments_);
       ev->setForeground(QColor(200, 140, 40));
       rowTimes_.push_back(start);
     }
     auto* item = new QListWidgetItem(
-        tr("%1. %2 · %3 %4 (%5) · %6 waypoints")
+        tr("%1. %2 %3 %4 (%5) · %6 wp")
             .arg(i + 1)
-            .arg(transfer ? tr("transfer") : tr("transit"))
-            .arg(transfer ? tr("grasp") : tr("placement"))
+            .arg(transfer ? tr("Transfer") : tr("Transit"))
+            .arg(transfer ? tr("holding") : tr("on"))
             .arg(domainName(scene, seg), params(seg.params))
             .arg(seg.waypoints.size()),
         segments_);
+    item->setToolTip(tr("%1 segment: the %2 %3, parameters (%4); %5 robot waypoints")
+                         .arg(transfer ? tr("transfer") : tr("transit"))
+                         .arg(transfer ? tr("robot holds the object with grasp") : tr("object rests on placement"))
+                         .arg(domainName(scene, seg), params(seg.params))
+                         .arg(seg.waypoints.size()));
     item->setForeground(transfer ? QColor(220, 90, 40) : QColor(60, 130, 210));
     rowTimes_.push_back(start);
   }

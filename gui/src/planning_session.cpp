@@ -52,6 +52,7 @@ void PlannerWorker::reset(int generation, std::shared_ptr<const Scene> scene,
                           PlannerSettings settings) {
   generation_ = generation;
   planner_.reset();
+  queryDeadlineKept_ = false;
   pending_.clear();
   scene_ = std::move(scene);
   settings_ = settings;
@@ -100,12 +101,24 @@ void PlannerWorker::expand(int generation, int count, StopCondition stop) {
       arm(stop, settings_.timeLimit);
       observing_ = true;
       const PlannerStatus built = planner_->buildGraph(plannerStop_, false);
+      queryDeadlineKept_ = false;
       status = built == PlannerStatus::Exhausted
                    ? QStringLiteral("converged (%1 consecutive failures)").arg(settings_.ntry)
                : stop.terminated() ? QStringLiteral("stopped")
                                    : QStringLiteral("time limit");
     } else {
       // Exactly `count` iterations (Step, --run-steps), whatever the coverage.
+      if (queryDeadlineKept_) {
+        // The planner's expand() polls the condition of its last call, and a query adds its own
+        // deadline to it, which would end every later step once the time limit has passed. A
+        // buildGraph that stops at once (anchors exist after a query, so it does nothing else)
+        // hands it our condition again, which reads "go on" when disarmed.
+        StopCondition now;
+        now.terminate();
+        arm(now, 0.0);
+        planner_->buildGraph(plannerStop_, false);
+        queryDeadlineKept_ = false;
+      }
       arm(stop, 0.0);
       status = QStringLiteral("done");
       for (int i = 0; i < count; ++i) {
@@ -133,6 +146,7 @@ void PlannerWorker::solve(int generation, StopCondition stop) {
     arm(stop, 0.0);  // the planner applies its own time limit to a query
     observing_ = true;
     PlanResult result = planner_->solve(plannerStop_);
+    queryDeadlineKept_ = true;
     disarm();
     flush(generation, true);
     const QString status = QString::fromStdString(result.status);

@@ -1,5 +1,8 @@
 #include "regrasp/gui/roadmap_node.h"
 
+#include <osg/BlendColor>
+#include <osg/BlendFunc>
+#include <osg/Depth>
 #include <osg/Geode>
 #include <osg/LineStipple>
 #include <osg/LineWidth>
@@ -123,10 +126,24 @@ void dirty(osg::Geometry& g) {
 
 RoadmapNode::RoadmapNode() : root_(new osg::Group) {
   root_->setName("roadmap");
-  objectNodes_ = newGeometry(*root_, true);
-  toolNodes_ = newGeometry(*root_, true);
-  type1_ = newGeometry(*root_, false);
-  type2_ = newGeometry(*root_, false);
+  osg::ref_ptr<osg::Group> solid = new osg::Group;
+  root_->addChild(solid);
+  objectNodes_ = newGeometry(*solid, true);
+  toolNodes_ = newGeometry(*solid, true);
+  type1_ = newGeometry(*solid, false);
+  type2_ = newGeometry(*solid, false);
+  // X-ray pass: the same drawing again, faint and ignoring depth, after everything else, so
+  // nodes inside the cage or behind a wall still show through it.
+  osg::ref_ptr<osg::Group> xray = new osg::Group;
+  xray->setName("roadmap x-ray");
+  for (unsigned i = 0; i < solid->getNumChildren(); ++i) xray->addChild(solid->getChild(i));
+  osg::StateSet* ss = xray->getOrCreateStateSet();
+  const auto forced = osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE;
+  ss->setAttributeAndModes(new osg::Depth(osg::Depth::ALWAYS, 0.0, 1.0, false), forced);
+  ss->setAttributeAndModes(new osg::BlendColor(osg::Vec4(1, 1, 1, 0.3f)), forced);
+  ss->setAttributeAndModes(new osg::BlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA, GL_ZERO, GL_ONE), forced);
+  ss->setRenderBinDetails(30, "RenderBin", osg::StateSet::OVERRIDE_RENDERBIN_DETAILS);
+  root_->addChild(xray);
   type1_->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.5f));
   osg::StateSet* dashed = type2_->getOrCreateStateSet();
   dashed->setAttributeAndModes(new osg::LineWidth(2.0f));

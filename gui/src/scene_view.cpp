@@ -1,6 +1,10 @@
 #include "regrasp/gui/scene_view.h"
 
 #include <osg/ComputeBoundsVisitor>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/LineStipple>
+#include <osg/LineWidth>
 #include <osg/Light>
 #include <osg/LightModel>
 #include <osg/LightSource>
@@ -14,7 +18,6 @@
 namespace regrasp::gui {
 
 namespace {
-constexpr std::size_t kLayers = 7;
 
 void setShown(osg::Node& n, bool shown) { n.setNodeMask(shown ? ~0u : 0u); }
 
@@ -76,7 +79,7 @@ osg::ref_ptr<osg::Node> SceneView::obstacleNode(const Obstacle& o, const Rgba& r
 
 void SceneView::rebuild() {
   for (auto l : {Layer::Grid, Layer::Obstacles, Layer::Robot, Layer::Object, Layer::Goal,
-                 Layer::Preview})
+                 Layer::Preview, Layer::Path})
     layer(l)->removeChildren(0, layer(l)->getNumChildren());
   obstacleNodes_.clear();
   robot_.reset();
@@ -199,6 +202,37 @@ bool SceneView::layerVisible(Layer l) const { return visible_[static_cast<std::s
 void SceneView::setObstacleVisible(int index, bool visible) {
   if (index >= 0 && index < static_cast<int>(obstacleNodes_.size()))
     setShown(*obstacleNodes_[static_cast<std::size_t>(index)], visible);
+}
+
+void SceneView::setPathTrace(const std::vector<std::vector<Vec3>>& transfer,
+                             const std::vector<std::vector<Vec3>>& transit) {
+  osg::Group* g = layer(Layer::Path);
+  g->removeChildren(0, g->getNumChildren());
+  auto lines = [&](const std::vector<std::vector<Vec3>>& polylines, const Rgba& color, float width,
+                   bool dotted) {
+    osg::ref_ptr<osg::Geometry> geom = new osg::Geometry;
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (const auto& line : polylines) {
+      if (line.size() < 2) continue;
+      const int first = static_cast<int>(v->size());
+      for (const auto& p : line) v->push_back(toOsg(p));
+      geom->addPrimitiveSet(new osg::DrawArrays(GL_LINE_STRIP, first, static_cast<int>(line.size())));
+    }
+    geom->setVertexArray(v);
+    osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+    c->push_back(toOsg(color));
+    geom->setColorArray(c, osg::Array::BIND_OVERALL);
+    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+    geode->addDrawable(geom);
+    osg::StateSet* ss = geode->getOrCreateStateSet();
+    ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+    ss->setAttributeAndModes(new osg::LineWidth(width));
+    if (dotted) ss->setAttributeAndModes(new osg::LineStipple(2, 0x3333));
+    g->addChild(geode);
+  };
+  const Palette& pal = options_.palette;
+  lines(transfer, pal.object, 3.5f, false);
+  lines(transit, Rgba(0.85f, 0.88f, 0.92f, 1.0f), 1.5f, true);
 }
 
 void SceneView::setRoadmap(const RoadmapSnapshot& snapshot, const RoadmapStyle& style,

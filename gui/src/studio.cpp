@@ -200,6 +200,10 @@ int runStudio(int argc, char** argv) {
                 s.iterations, s.manipulationNodes, s.components,
                 static_cast<unsigned long long>(s.collisionChecks), window.drawnRoadmapNodes(),
                 session.snapshot()->nodes.size());
+    std::printf("added_events");  // log indices of the steps that added a node (for --select-event)
+    for (std::size_t i = 0; i < session.events().size(); ++i)
+      if (session.events()[i].node >= 0) std::printf(" %zu", i);
+    std::printf("\n");
   }
   if (headless) {
     settle();

@@ -71,7 +71,7 @@ void ViewerWidget::setHint(const QString& text) {
 
 void ViewerWidget::resizeEvent(QResizeEvent* e) {
   QOpenGLWidget::resizeEvent(e);
-  if (hint_->isVisible()) setHint(hint_->text());
+  if (!hint_->isHidden()) setHint(hint_->text());
 }
 
 void ViewerWidget::setView(ViewPreset preset) {
@@ -87,7 +87,7 @@ void ViewerWidget::setView(ViewPreset preset) {
   }
   dir.normalize();
   osg::BoundingBox box = bounds_;
-  if (!box.valid()) box = osg::BoundingBox(-1, -1, 0, 1, 1, 1);
+  if (!box.valid()) box = osg::BoundingBox(-1.5, -1.5, 0, 1.5, 1.5, 0.5);  // the empty grid
   // The smallest distance from which every corner of the box is inside the view frustum, then
   // the look-at point shifted so the box's picture is centred (a tall thin robot over a wide floor
   // otherwise leaves an empty band at the top).

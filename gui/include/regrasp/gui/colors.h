@@ -14,8 +14,8 @@ struct Palette {
   Rgba obstacle{0.78f, 0.72f, 0.60f, 1.0f};   // sand
   Rgba support{0.55f, 0.57f, 0.55f, 1.0f};    // floor / support faces
   Rgba object{0.90f, 0.35f, 0.12f, 1.0f};     // vivid orange: the thing being manipulated
-  Rgba ghostRobot{0.35f, 0.75f, 1.0f, 0.30f}; // previews: transparent cyan
-  Rgba ghostObject{1.0f, 0.85f, 0.20f, 0.45f};
+  Rgba ghostRobot{0.35f, 0.75f, 1.0f, 0.42f}; // previews: transparent cyan
+  Rgba ghostObject{1.0f, 0.85f, 0.20f, 0.55f};
   Rgba goalGhost{0.30f, 0.95f, 0.45f, 0.28f};
   Rgba background{0.16f, 0.17f, 0.20f, 1.0f};
   Rgba grid{0.40f, 0.42f, 0.46f, 1.0f};

@@ -5,6 +5,7 @@
 #include <memory>
 #include <unordered_set>
 
+#include "regrasp/gui/path_playback.h"
 #include "regrasp/gui/planning_session.h"
 #include "regrasp/gui/roadmap_node.h"
 #include "regrasp/gui/scene_view.h"
@@ -101,11 +102,12 @@ private:
   int selectedEvent_ = -1;
   int drawnIteration_ = 0;
   QString lastError_;
+  PathPlayback::Traces traces_;  // of the current solution
 
   QAction *openAct_, *reloadAct_, *exportAct_, *screenshotAct_, *quitAct_;
   QAction *runAct_, *pauseAct_, *stepAct_, *stopAct_, *resetAct_, *solveAct_;
   QAction *fitAct_, *gridAct_, *goalAct_, *roadmapAct_, *edgesAct_, *objectPointsAct_,
-      *toolPointsAct_, *roleColorsAct_, *collisionAct_;
+      *toolPointsAct_, *pathAct_, *roleColorsAct_, *collisionAct_;
 };
 
 }  // namespace regrasp::gui

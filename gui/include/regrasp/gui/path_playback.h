@@ -37,6 +37,13 @@ public:
   /// The state at time t (clamped to [0, duration]).
   Frame at(double t) const;
 
+  /// Polylines of the whole path, one per segment: the object's origin in each transfer, the
+  /// tool's origin in each transit. `samples` points per segment (at least 2).
+  struct Traces {
+    std::vector<std::vector<Vec3>> transfer, transit;
+  };
+  Traces traces(int samples = 120) const;
+
 private:
   struct Timed {
     int segment = -1;                // index into path_.segments

@@ -72,6 +72,7 @@ private:
   std::optional<StopCondition> armed_;
   std::optional<Stopwatch> armedClock_;
   double armedLimit_ = 0.0;
+  bool queryDeadlineKept_ = false;  // the planner's kept condition is a query's (with a deadline)
 };
 
 /// The studio's handle on the planner: owns the worker thread, keeps the event log, the latest

@@ -17,7 +17,7 @@
 namespace regrasp::gui {
 
 /// Parts of the view the user can show or hide.
-enum class Layer { Grid, Obstacles, Robot, Object, Roadmap, Goal, Preview };
+enum class Layer { Grid, Obstacles, Robot, Object, Roadmap, Goal, Preview, Path, Count };
 
 struct SceneViewOptions {
   bool collisionGeometry = false;  // draw collision shapes instead of visual ones
@@ -51,6 +51,11 @@ public:
   bool layerVisible(Layer layer) const;
   void setObstacleVisible(int index, bool visible);
 
+  /// The solution's traces: where the object travels while carried (transfer) and where the
+  /// tool travels with an empty gripper (transit). Empty lists clear them.
+  void setPathTrace(const std::vector<std::vector<Vec3>>& transfer,
+                    const std::vector<std::vector<Vec3>>& transit);
+
   void setRoadmap(const RoadmapSnapshot& snapshot, const RoadmapStyle& style,
                   const std::unordered_set<int>& highlight = {});
   const RoadmapNode& roadmap() const { return *roadmap_; }
@@ -67,8 +72,9 @@ private:
   std::shared_ptr<const Scene> scene_;
   SceneViewOptions options_;
   osg::ref_ptr<osg::Group> root_;
-  std::array<osg::ref_ptr<osg::Group>, 7> layers_;  // indexed by Layer
-  std::array<bool, 7> visible_{};
+  static constexpr std::size_t kLayers = static_cast<std::size_t>(Layer::Count);
+  std::array<osg::ref_ptr<osg::Group>, kLayers> layers_;  // indexed by Layer
+  std::array<bool, kLayers> visible_{};
   bool previewSet_ = false;
   std::vector<osg::ref_ptr<osg::Node>> obstacleNodes_;
   std::unique_ptr<RobotNode> robot_, goalRobot_, previewRobot_;
