@@ -6,6 +6,7 @@ regrasp_test(test_reliability
   reliability/test_fuzz_regressions.cpp
   reliability/test_degenerate.cpp
   reliability/test_determinism.cpp
+  reliability/test_fixes.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/fuzz_inputs.cpp
 )
 target_include_directories(test_reliability PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

@@ -79,13 +79,28 @@ std::string PathResolver::resolve(const std::string& uri, const std::string& con
 }
 
 RobotModel RobotModel::fromUrdfFile(const std::string& path, const RobotLoadOptions& options) {
-  std::ifstream in(path);
+  // A scene names its URDF: refuse a huge file before reading it, and read at most the limit,
+  // since stat() says nothing of /proc-like files (size 0, then any amount of data).
+  constexpr std::size_t kMaxUrdfBytes = 64u << 20;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && static_cast<std::size_t>(st.st_size) > kMaxUrdfBytes)
+    throw LoadError(path, 0, "URDF file is " + std::to_string(st.st_size >> 20) + " MiB, above the 64 MiB limit");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw LoadError(path, 0, "cannot open URDF file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string xml;
+  try {
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+      xml.append(buffer, static_cast<std::size_t>(in.gcount()));
+      if (xml.size() > kMaxUrdfBytes) throw LoadError(path, 0, "URDF file is above the 64 MiB limit");
+    }
+  } catch (const std::ios_base::failure& e) {
+    throw LoadError(path, 0, std::string("cannot read URDF file: ") + e.what());
+  }
+  if (in.bad()) throw LoadError(path, 0, "cannot read URDF file (read error)");
   RobotLoadOptions opts = options;
   opts.resolver.baseDir = dirName(path);
-  return fromUrdfString(ss.str(), path, opts);
+  return fromUrdfString(xml, path, opts);
 }
 
 RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string& sourceName,

@@ -1,0 +1,61 @@
+// Regression tests of the defects the reliability work found in the loaders (one test per
+// fix, see docs/reliability.md "Found and fixed"): each input once crashed, hung, exhausted
+// memory or escaped as an exception other than LoadError.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "regrasp/error.h"
+#include "regrasp/scene.h"
+#include "reliability_support.h"
+
+using namespace regrasp;
+using namespace regrasp::test;
+
+namespace {
+
+double peakRssMiB() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+// A sparse file of `bytes` (no blocks on disk); false when the file system cannot keep it so.
+bool sparseFile(const std::string& path, off_t bytes) {
+  writeFileAt(path, "");
+  if (::truncate(path.c_str(), bytes) != 0) return false;
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && st.st_blocks * 512 < (16 << 20);
+}
+
+const std::string kArmUrdf = "resources/robots/regrasp_arm.urdf";
+
+}  // namespace
+
+// Fix 1: a 1 GiB URDF was read whole (24 s, 2.1 GB resident) before tinyxml2 said "empty".
+TEST(Fixes, HugeUrdfIsRefusedBeforeReading) {
+  const std::string dir = testDir();
+  if (!sparseFile(dir + "/huge.urdf", off_t{1} << 30)) GTEST_SKIP() << "no sparse files in " << dir;
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "huge.urdf"));
+  const double before = peakRssMiB();
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/huge.urdf", "URDF file is 1024 MiB, above the 64 MiB limit")) << r.err;
+  EXPECT_LT(peakRssMiB() - before, 64.0);
+}
+
+// Fix 1 (same fix): /proc/self/pagemap stats as an empty regular file, then reads on for
+// terabytes: the read stops at the limit.
+TEST(Fixes, EndlessUrdfIsCutAtTheLimit) {
+  if (!exists("/proc/self/pagemap")) GTEST_SKIP() << "no /proc/self/pagemap here";
+  const std::string dir = testDir();
+  const std::string scene =
+      writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "/proc/self/pagemap"));
+  const double before = peakRssMiB();
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "URDF file is above the 64 MiB limit")) << r.err;
+  EXPECT_LT(peakRssMiB() - before, 256.0);
+}
