@@ -347,6 +347,10 @@ ManipulationState readState(const Reader& r, const YAML::Node& n, const std::str
 }
 
 void readSrdf(const std::string& path, Scene& s) {
+  // tinyxml2 reads the whole file into memory first: refuse a huge one before it does.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && st.st_size > (64 << 20))
+    throw LoadError(path, 0, "SRDF file is " + std::to_string(st.st_size >> 20) + " MiB, above the 64 MiB limit");
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
     throw LoadError(path, doc.ErrorLineNum(), std::string("cannot read SRDF: ") + doc.ErrorStr());

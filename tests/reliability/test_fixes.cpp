@@ -59,3 +59,15 @@ TEST(Fixes, EndlessUrdfIsCutAtTheLimit) {
   EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "URDF file is above the 64 MiB limit")) << r.err;
   EXPECT_LT(peakRssMiB() - before, 256.0);
 }
+
+// Fix 2: a 1 GiB SRDF was read whole by tinyxml2 (15 s, 1 GB resident).
+TEST(Fixes, HugeSrdfIsRefusedBeforeReading) {
+  const std::string dir = testDir();
+  if (!sparseFile(dir + "/huge.srdf", off_t{1} << 30)) GTEST_SKIP() << "no sparse files in " << dir;
+  const std::string scene =
+      writeFileAt(dir + "/scene.yaml", replaced(baseScene(), "  end_effector: tcp\n", "  end_effector: tcp\n  srdf: huge.srdf\n"));
+  const double before = peakRssMiB();
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/huge.srdf", "SRDF file is 1024 MiB, above the 64 MiB limit")) << r.err;
+  EXPECT_LT(peakRssMiB() - before, 64.0);
+}
