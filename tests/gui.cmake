@@ -22,7 +22,7 @@ function(regrasp_gui_test name needs_gl)
     else()
       add_test(NAME ${name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:${name}>)
     endif()
-    set_tests_properties(${name} PROPERTIES LABELS "gl;gui" TIMEOUT 900 ENVIRONMENT "${env}")
+    set_tests_properties(${name} PROPERTIES LABELS "gl;gui" TIMEOUT 1800 ENVIRONMENT "${env}")
   else()
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300

@@ -26,7 +26,8 @@ shot "$root/scenes/wall/scene.yaml" --solve --play-at 0.5 --screenshot-window "$
 shot "$root/scenes/wall/scene.yaml" --solve --play-at 0.45 --hide-docks --size 1400x900 --zoom 1.3 \
      --screenshot "$out/wall-playback-view.png"
 # The Cage's own solution, when the planner finds one within its time limit.
-if shot "$root/scenes/cage/scene.yaml" --solve --play-at 0.5 --screenshot-window "$out/studio-cage-playback.png"; then
+if shot "$root/scenes/cage/scene.yaml" --param time_limit=600 --solve --play-at 0.5 \
+     --screenshot-window "$out/studio-cage-playback.png"; then
   echo "cage solved: studio-cage-playback.png"
 else
   echo "cage not solved within the time limit: no studio-cage-playback.png" >&2

@@ -59,7 +59,8 @@ ExpansionEvent added(int iteration, int node) {
 
 /// A planner whose every step takes `stepMs` of (simulated) work and adds a node every other step:
 /// odd nodes link to the previous node, so components are known in advance. Records the thread
-/// it runs on.
+/// it runs on. Like the real planner, expand() polls the condition of the last buildGraph/solve
+/// call (a query's with a deadline added), and samples nothing once that condition says stop.
 class ScriptedPlanner final : public PlannerBackend {
 public:
   ScriptedPlanner(int stepMs, int ntry, std::atomic<int>* constructed, std::atomic<bool>* ranOnGuiThread,
@@ -74,7 +75,10 @@ public:
     std::this_thread::sleep_for(std::chrono::milliseconds(stepMs_));
     ExpansionEvent e;
     e.iteration = ++iterations_;
-    if (e.iteration % 2 == 0) {
+    if (kept_()) {
+      e.outcome = ExpansionEvent::Outcome::NoSample;
+      ++failures_;
+    } else if (e.iteration % 2 == 0) {
       const int id = static_cast<int>(nodes_.size());
       nodes_.push_back(node(id, id % 2 == 1 ? id - 1 : id));
       if (id % 2 == 1) edges_.push_back(edge(id - 1, id));
@@ -92,6 +96,7 @@ public:
   }
   /// Like the real one: until stop, ntry consecutive failures, or (untilSolvable) 3 nodes.
   PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable) override {
+    kept_ = stop;
     while (!stop()) {
       if (untilSolvable && nodes_.size() >= 3) return PlannerStatus::Solved;
       if (failures_ >= ntry_) return PlannerStatus::Exhausted;
@@ -105,6 +110,7 @@ public:
     PlanResult r;
     r.solved = buildGraph(stop, true) == PlannerStatus::Solved;
     r.status = r.solved ? "solved" : "not_connected";
+    kept_ = stop.withTimeout(0.0);  // the query's deadline stays behind, already passed
     return r;
   }
   RoadmapSnapshot snapshot() const override {
@@ -132,6 +138,7 @@ private:
   std::atomic<bool>* ranOnGuiThread_;
   QThread* guiThread_;
   PlannerObserver* observer_ = nullptr;
+  StopCondition kept_;
   int iterations_ = 0, failures_ = 0;
   std::vector<RoadmapSnapshot::Node> nodes_;
   std::vector<RoadmapSnapshot::Edge> edges_;
@@ -487,10 +494,12 @@ private slots:
     QVERIFY(session.result() && session.result()->solved);
     QCOMPARE(static_cast<int>(session.events().size()), 6);  // its expansion steps, via the observer
     QCOMPARE(session.snapshot()->iteration, 6);
-    // Steps after a query still expand (the planner's kept stop condition reads "go on").
-    session.step();
+    // Steps after a query still expand: the query's expired deadline must not stay in charge.
+    session.runSteps(2);
     QVERIFY(waitIdle(session));
-    QCOMPARE(session.stats().iterations, 7);
+    QCOMPARE(session.stats().iterations, 8);
+    QCOMPARE(session.events().back().outcome, ExpansionEvent::Outcome::Connector);  // step 8 adds node 3
+    QCOMPARE(session.snapshot()->nodes.size(), std::size_t(4));
   }
 };
 

@@ -248,18 +248,23 @@ private slots:
     w.show();
     QVERIFY(w.openScene(cagePath()));
     PlanningSession& s = w.session();
+    // A time limit neither run reaches, so both stop for the same reason, not the clock's.
+    PlannerSettings settings = s.settings();
+    settings.timeLimit = 900;
+    s.setSettings(settings);
+    s.reset();
     s.solve();
     QCOMPARE(s.state(), PlanningSession::State::Solving);
-    QVERIFY2(waitIdle(s, 900000), "the query did not finish");
+    QVERIFY2(waitIdle(s, 1000000), "the query did not finish");
     QVERIFY(s.result().has_value());
     const PlanResult& studio = *s.result();
 
     QTemporaryDir dir;
     const std::string out = dir.filePath(QStringLiteral("cli.json")).toStdString();
     const std::string scene = cagePath().toStdString();
-    const char* argv[] = {"regrasp", "plan", scene.c_str(), "--out", out.c_str(), "--quiet"};
+    const char* argv[] = {"regrasp", "plan", scene.c_str(), "--out", out.c_str(), "--quiet", "--time-limit", "900"};
     std::ostringstream cliOut, cliErr;
-    const int code = regrasp::cli::run(6, argv, cliOut, cliErr);
+    const int code = regrasp::cli::run(8, argv, cliOut, cliErr);
     qInfo("studio: %s; CLI (exit %d): %s", studio.status.c_str(), code, cliOut.str().c_str());
     std::ifstream in(out);
     QVERIFY2(in, "the CLI wrote no result");
