@@ -33,15 +33,19 @@ constexpr int kNewConfigDraws = 50;        // NEW_CONFIG draws before an expansi
 constexpr int kType1PerComponent = 20;     // nearest same-(i,j) nodes tried per component
 constexpr int kType2PerComponent = 2;      // nearest nodes tried per component for Type2
 constexpr int kMidBranches = 1;            // IK branches of an intermediate node tried
-constexpr int kAnchorDraws = 12;           // grasp (or placement) draws per query state
+constexpr int kAnchorDraws = 40;           // grasp (or placement) draws per query state (most miss a passage)
 constexpr int kAnchorsPerState = 4;        // anchors kept per query state
 constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
-// s per transit / transfer query while expanding: a safety net only. The iteration bounds end
-// queries first; a tight wall-clock bound made the same seed give different graphs on a loaded
-// or slower machine (docs/reliability.md, determinism).
+// Budget of one transit / transfer query while expanding, in collision checks (about 0.15 s on
+// the development machine): counted in checks, not seconds, so that the same seed gives the
+// same graph on any machine, loaded or not (docs/reliability.md, determinism). The clock
+// budget is a safety net only.
+constexpr std::uint64_t kQueryChecks = 50000;
 constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
+constexpr double kStraightResolution = 0.5; // straight motions checked at 0.5 step_size, as PathValidator does
+constexpr double kMinExtension = 0.03;     // m: object displacement an extension must reach to be kept
 
 bool sameClass(const CgcpConfig& a, const CgcpConfig& b) { return a.grasp == b.grasp && a.placement == b.placement; }
 
@@ -107,7 +111,9 @@ struct ManipulationPlanner::Impl {
 
   bool straight(const VectorX& a, const VectorX& b, const ObjectState& object) {
     SegmentCheck check;
-    check.step = settings.stepSize;
+    // The validator's resolution: a motion accepted here passes its checks too (a hand entering
+    // a passage can graze its edge between two states step_size apart).
+    check.step = kStraightResolution * settings.stepSize;
     return segmentValid(ctx, metric, a, b, object, check);
   }
 
@@ -125,7 +131,10 @@ struct ManipulationPlanner::Impl {
     q.budgetSeconds = kQueryBudget;
     q.rrtIterations = kQueryRrtIterations;
     ++transitTransferPaths;
-    ConnectionResult r = connection.plan(q, ctx, stop);
+    const std::uint64_t checksBefore = ctx.counters.checks;
+    const StopCondition queryStop =
+        stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= kQueryChecks; });
+    ConnectionResult r = connection.plan(q, ctx, queryStop);
     connectionTime += sw.seconds();
     if (!r.solved()) return std::nullopt;
     return r.path;
@@ -439,11 +448,167 @@ struct ManipulationPlanner::Impl {
     return qg;
   }
 
+  // Placement parameters that keep the tool pose of `base` best under grasp parameters qg: the
+  // object slides through the still hand (holdTool's converse).
+  VectorX holdToolPlacement(const CgcpConfig& base, const VectorX& qg) const {
+    const PlacementDomain& place = scene->placements[base.placement];
+    const VirtualChain& chain = place.chain;
+    const Pose target = cgcpToolTarget(*scene, base);
+    const Pose grip = scene->grasps[base.grasp].chain.transform(qg);
+    VectorX qp = base.qPlace;
+    const int d = chain.dimension();
+    for (int it = 0; it < 8 && d > 0; ++it) {
+      const auto e0 = poseError(place.objectPose(qp) * grip, target);
+      Eigen::MatrixXd J(6, d);
+      for (int i = 0; i < d; ++i) {
+        VectorX h = qp;
+        h[i] += 1e-6;
+        J.col(i) = (e0 - poseError(place.objectPose(h) * grip, target)) / 1e-6;
+      }
+      const VectorX step = (J.transpose() * J + 1e-9 * Eigen::MatrixXd::Identity(d, d)).ldlt().solve(J.transpose() * e0);
+      qp = chain.clamp(qp + step);
+    }
+    return qp;
+  }
+
+  // ---- Component extension (beyond the paper; `extension`) -------------------------------
+  // The last state before the first failure (closure, branch jump, collision) of the Type1
+  // interpolation a -> b, walked at the checking resolution; a itself when the first step fails.
+  CgcpConfig extendToward(const CgcpConfig& a, const CgcpConfig& b) {
+    const double radius = scene->object.radius();
+    const double objectMove = poseDisplacement(cgcpObjectPose(*scene, a), cgcpObjectPose(*scene, b), radius);
+    const double toolMove = poseDisplacement(cgcpToolTarget(*scene, a), cgcpToolTarget(*scene, b), radius);
+    const double span = std::max({metric.displacementBound(a.q, b.q, true), objectMove, toolMove});
+    const double dt0 = 1.0 / std::max(1, static_cast<int>(std::ceil(span / settings.stepSize)));
+    const double dtMin = dt0 / 32;  // the Type1 planner's 5 halvings
+    CgcpConfig last = a;
+    double t = 0.0, dt = dt0;
+    while (t < 1.0 && !stop()) {
+      const double t1 = std::min(1.0, t + dt);
+      CgcpConfig next;
+      bool ok = type1.interpolate(a, b, t1, last.q, next);
+      if (ok) {
+        const VectorX dq = scene->robot.difference(last.q, next.q);
+        double jump = 0.0;
+        for (int v : scene->passiveVariables) jump = std::max(jump, std::abs(dq[v]));
+        ok = jump <= settings.maxJointStep && metric.displacementBound(last.q, next.q, true) <= settings.stepSize;
+      }
+      if (!ok) {  // a smaller step may stay on the branch and under the displacement bound
+        if (dt <= dtMin) break;
+        dt *= 0.5;
+        continue;
+      }
+      if (!ctx.valid(next.q, graspedState(*scene, next))) break;
+      last = std::move(next);
+      t = t1;
+      dt = std::min(dt0, 2 * dt);
+    }
+    return last;
+  }
+
+  // One extension step: a random node of a random component moves one of its grasp or
+  // placement parameters toward a random value of its range along a Type1 path (for a
+  // placement parameter, half the time with the tool held, the object sliding in the hand),
+  // as far as that path stays valid. The reached configuration is tested with Type2 links to
+  // the other components: linked, it is a connector (its Type1 edge joins it to the component
+  // it grew from) and merges them; unlinked, it stays in its component when the object moved at
+  // least kMinExtension, so the component grows toward where its Type2 links may succeed (the
+  // Cage: the bar slid out of the cage while the hand stays in the roof's passage, which uniform
+  // draws and the visibility rule never keep).
+  ExpansionEvent extend(ExpansionEvent ev, const std::function<ExpansionEvent(ExpansionEvent&, ExpansionEvent::Outcome)>& finish) {
+    ev.adjacency = Adjacency::Type2;
+    std::vector<std::vector<int>> comps;
+    for (auto& m : graph.componentMembers())
+      if (!m.empty()) comps.push_back(std::move(m));
+    // Components are picked with weight 1 / size: uniform draws rarely land in a small one,
+    // which is where growth along CG∩CP is wanted.
+    std::vector<double> weights;
+    for (const auto& m : comps) weights.push_back(1.0 / static_cast<double>(m.size()));
+    const auto& members = comps[std::discrete_distribution<std::size_t>(weights.begin(), weights.end())(rng)];
+    const int from = members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(rng)];
+    const CgcpConfig base = graph.nodes()[from].config;
+    const VirtualChain& gch = scene->grasps[base.grasp].chain;
+    const VirtualChain& pch = scene->placements[base.placement].chain;
+    const int dims = gch.dimension() + pch.dimension();
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const int k = std::uniform_int_distribution<int>(0, dims - 1)(rng);
+    CgcpConfig target = base;
+    const bool grasp = k < gch.dimension();
+    if (grasp)
+      target.qGrasp[k] = gch.lower()[k] + unit(rng) * (gch.upper()[k] - gch.lower()[k]);
+    else
+      target.qPlace[k - gch.dimension()] = pch.lower()[k - gch.dimension()] +
+                                           unit(rng) * (pch.upper()[k - gch.dimension()] - pch.lower()[k - gch.dimension()]);
+    if (unit(rng) < 0.5) {
+      // The tool held still, the object sliding in the hand: the other domain's parameters are
+      // fitted, and the target is pulled back along the line to the farthest point where the
+      // fit still keeps the tool pose (a range ends the slide).
+      const Pose tool = cgcpToolTarget(*scene, base);
+      const CgcpConfig far = target;
+      auto held = [&](double lambda) {
+        if (grasp) {
+          target.qGrasp = base.qGrasp + lambda * (far.qGrasp - base.qGrasp);
+          target.qPlace = holdToolPlacement(base, target.qGrasp);
+        } else {
+          target.qPlace = base.qPlace + lambda * (far.qPlace - base.qPlace);
+          target.qGrasp = holdTool(base, target.qPlace);
+        }
+        return poseError(cgcpToolTarget(*scene, target), tool).norm() <= 1e-6;
+      };
+      if (!held(1.0)) {
+        double lo = 0.0, hi = 1.0;
+        for (int it = 0; it < 20; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (held(mid) ? lo : hi) = mid;
+        }
+        held(lo);
+      }
+    }
+    const Stopwatch sw;
+    const CgcpConfig reached = extendToward(base, target);
+    std::vector<CgcpConfig> states;
+    const double radius = scene->object.radius();
+    const double moved = std::max(poseDisplacement(cgcpObjectPose(*scene, base), cgcpObjectPose(*scene, reached), radius),
+                                  poseDisplacement(cgcpToolTarget(*scene, base), cgcpToolTarget(*scene, reached), radius));
+    const bool grew = moved >= kMinExtension && type1.connect(reached, base, ctx, &states);
+    cgcpTime += sw.seconds();
+    ev.sample = reached;
+    if (!grew || stop()) return finish(ev, ExpansionEvent::Outcome::Rejected);
+    MgEdge grow;
+    grow.type = EdgeType::Type1;
+    grow.b = from;
+    for (std::size_t i = 1; i < states.size(); ++i) grow.cost += scene->robot.distance(states[i - 1].q, states[i].q);
+    traceType1(grow, states);
+    // Type2 links to the other components only: the one it grew from is linked already.
+    std::vector<MgEdge> links;
+    for (auto& e : testConnections(reached, Adjacency::Type2))
+      if (!graph.connected(e.b, from)) links.push_back(std::move(e));
+    ev.linkedComponents = static_cast<int>(links.size()) + 1;
+    for (const auto& e : links) ev.mergedComponents.push_back(graph.component(e.b));
+    if (!links.empty()) ev.mergedComponents.push_back(graph.component(from));
+    links.insert(links.begin(), std::move(grow));
+    const bool connector = links.size() >= 2;
+    ev.node = addNode(reached, MgNode::Role::Connector, links);
+    // The graph grew: EXPAND_MANIP_GRAPH's TRUE. The coverage estimate is left to the samples.
+    consecutiveFailures = 0;
+    return finish(ev, connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
+  }
+
   // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------
   ExpansionEvent expand() {
     ExpansionEvent ev;
     ev.iteration = ++iterations;
     ensureAnchors();
+    if (graph.componentCount() >= 2 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < settings.extension) {
+      return extend(ev, [&](ExpansionEvent& e, ExpansionEvent::Outcome o) {
+        e.outcome = o;
+        e.componentsAfter = graph.componentCount();
+        e.nodesAfter = static_cast<int>(graph.nodes().size());
+        e.elapsed = clock.seconds();
+        if (observer) observer->onExpansion(e);
+        return e;
+      });
+    }
     // NEW_CONFIG
     std::vector<CgcpConfig> draws;
     {

@@ -45,6 +45,10 @@ const std::vector<ParameterDecl>& plannerParameters() {
       {"local_sampling_scale", K::Real, 0.0, 1.0, "spread of those draws, as a fraction of each parameter's range",
        [](const PlannerSettings& s) { return s.localSamplingScale; },
        [](PlannerSettings& s, double v) { s.localSamplingScale = v; }},
+      {"extension", K::Real, 0.0, 1.0,
+       "share of expansions that extend a random component along a Type1 path (one grasp or placement parameter "
+       "toward a random value) and test the reached configuration with Type2 links (0 = the paper's expansions only)",
+       [](const PlannerSettings& s) { return s.extension; }, [](PlannerSettings& s, double v) { s.extension = v; }},
   };
   return table;
 }

@@ -69,3 +69,4 @@ planner:
   ik_branches: 2
   ik_restarts: 20
   local_sampling: 0.5
+  extension: 0.5
