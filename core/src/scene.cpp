@@ -379,9 +379,23 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
   if (!S_ISREG(st.st_mode)) throw LoadError(path, 0, "scene path is not a regular file");
   if (st.st_size > (16 << 20)) throw LoadError(path, 0, "scene file larger than 16 MiB");
   Reader r(path);
+  // Read at most the limit: stat() says nothing of /proc-like files (size 0, then any amount).
+  std::string text;
+  try {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw LoadError(path, 0, "cannot open scene file");
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+      text.append(buffer, static_cast<std::size_t>(in.gcount()));
+      if (text.size() > (16u << 20)) throw LoadError(path, 0, "scene file larger than 16 MiB");
+    }
+    if (in.bad()) throw LoadError(path, 0, "cannot read scene file (read error)");
+  } catch (const std::ios_base::failure& e) {
+    throw LoadError(path, 0, std::string("cannot read scene file: ") + e.what());
+  }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw LoadError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {

@@ -71,3 +71,20 @@ TEST(Fixes, HugeSrdfIsRefusedBeforeReading) {
   EXPECT_TRUE(isLoadErrorLine(r, dir + "/huge.srdf", "SRDF file is 1024 MiB, above the 64 MiB limit")) << r.err;
   EXPECT_LT(peakRssMiB() - before, 64.0);
 }
+
+// Fix 3: a scene file that fails to read (/proc/self/pagemap: an empty regular file to stat(),
+// then EINVAL or terabytes) escaped loadScene as std::ios_base::failure, printed without its
+// file name.
+TEST(Fixes, UnreadableSceneFileIsALoadError) {
+  if (!exists("/proc/self/pagemap")) GTEST_SKIP() << "no /proc/self/pagemap here";
+  const double before = peakRssMiB();
+  try {
+    loadScene("/proc/self/pagemap");
+    ADD_FAILURE() << "/proc/self/pagemap loaded as a scene";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.file(), "/proc/self/pagemap");
+  }
+  const CliRun r = runRegrasp({"info", "/proc/self/pagemap"});
+  EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "scene file larger than 16 MiB")) << r.err;
+  EXPECT_LT(peakRssMiB() - before, 64.0);
+}
