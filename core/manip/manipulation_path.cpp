@@ -164,6 +164,8 @@ PlanResult readPlanResult(const Scene& scene, const std::string& file) {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw LoadError(file, 0, std::string("JSON syntax error: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e999)
+    throw LoadError(file, 0, std::string("bad JSON: ") + e.what());
   }
   return planResultFromJson(scene, j, file);
 }

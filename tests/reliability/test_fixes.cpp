@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "regrasp/error.h"
+#include "regrasp/manip/manipulation_path.h"
 #include "regrasp/scene.h"
 #include "reliability_support.h"
 
@@ -87,4 +88,17 @@ TEST(Fixes, UnreadableSceneFileIsALoadError) {
   const CliRun r = runRegrasp({"info", "/proc/self/pagemap"});
   EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "scene file larger than 16 MiB")) << r.err;
   EXPECT_LT(peakRssMiB() - before, 64.0);
+}
+
+// Fix 4: a number beyond double range (1e999, valid JSON syntax) escaped readPlanResult as
+// nlohmann's out_of_range, printed as `error: [json.exception.out_of_range.406] ...` without
+// the file.
+TEST(Fixes, ResultNumberOverflowIsALoadError) {
+  auto scene = loadScene(sourcePath("scenes/wall/scene.yaml"));
+  const std::string dir = testDir();
+  const std::string good = readFile(sourcePath("fuzz/seeds/result/minimal-solved.json"));
+  const std::string file = writeFileAt(dir + "/big.json", replaced(good, "[0.05]", "[1e999]"));
+  EXPECT_THROW(readPlanResult(*scene, file), LoadError);
+  const CliRun r = runRegrasp({"validate", sourcePath("scenes/wall/scene.yaml"), file});
+  EXPECT_TRUE(isLoadErrorLine(r, file, "number overflow")) << r.err;
 }
