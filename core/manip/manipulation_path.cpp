@@ -160,8 +160,14 @@ PlanResult readPlanResult(const Scene& scene, const std::string& file) {
   std::ifstream in(file);
   if (!in) throw LoadError(file, 0, "cannot open result file");
   nlohmann::json j;
+  // Copying or printing a json value recurses once per level: refuse deep nesting while parsing.
+  constexpr int kMaxDepth = 64;
+  auto depthGuard = [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+    if (depth > kMaxDepth) throw LoadError(file, 0, "JSON nested more than 64 levels deep");
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(in, depthGuard);
   } catch (const nlohmann::json::parse_error& e) {
     throw LoadError(file, 0, std::string("JSON syntax error: ") + e.what());
   } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e999)

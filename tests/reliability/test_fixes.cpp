@@ -102,3 +102,24 @@ TEST(Fixes, ResultNumberOverflowIsALoadError) {
   const CliRun r = runRegrasp({"validate", sourcePath("scenes/wall/scene.yaml"), file});
   EXPECT_TRUE(isLoadErrorLine(r, file, "number overflow")) << r.err;
 }
+
+// Fix 5: a result nested a million levels deep (2 MB of brackets in `stats`) overflowed the
+// stack: the reader copied `stats`, a recursive copy. Depth is now refused while parsing.
+TEST(Fixes, DeeplyNestedResultIsRefused) {
+  auto scene = loadScene(sourcePath("scenes/wall/scene.yaml"));
+  const std::string dir = testDir();
+  const std::string good = readFile(sourcePath("fuzz/seeds/result/minimal-solved.json"));
+  const std::string deep = std::string(1000000, '[') + std::string(1000000, ']');
+  const std::string file =
+      writeFileAt(dir + "/deep.json", replaced(good, "\"stats\": {", "\"stats\": {\"deep\": " + deep + ", "));
+  try {
+    readPlanResult(*scene, file);
+    ADD_FAILURE() << "a result nested a million levels deep was accepted";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.file(), file);
+  }
+  const CliRun r = runRegrasp({"validate", sourcePath("scenes/wall/scene.yaml"), file});
+  EXPECT_TRUE(isLoadErrorLine(r, file, "JSON nested more than 64 levels deep")) << r.err;
+  // Ordinary nesting (the planner's own results: 4 levels) still reads.
+  EXPECT_NO_THROW(readPlanResult(*scene, writeFileAt(dir + "/good.json", good)));
+}
