@@ -9,11 +9,15 @@ shot() { xvfb-run -a -s "-screen 0 1600x1000x24" "$studio" "$@"; }
 
 # No scene: what a first start looks like.
 shot --screenshot-window "$out/studio-empty.png" --size 1280x800
-# The Cage after 200 expansion steps: the roadmap coloured by component, the whole window.
-shot "$root/scenes/cage/scene.yaml" --run-steps 200 --screenshot-window "$out/studio-cage-roadmap.png"
-# The same roadmap in the 3D view alone, with the end-effector positions too.
-shot "$root/scenes/cage/scene.yaml" --run-steps 200 --tool-points --hide-docks --size 1400x900 \
-     --zoom 1.25 --screenshot "$out/cage-roadmap-view.png"
+# The Cage after 200 expansion steps, replayed at the last step with the most components (the
+# roadmap coloured by component), the whole window.
+shot "$root/scenes/cage/scene.yaml" --run-steps 200 --timeline most-components \
+     --screenshot-window "$out/studio-cage-roadmap.png"
+# The same in the 3D view alone, with the end-effector positions too; then live, after 200 steps.
+shot "$root/scenes/cage/scene.yaml" --run-steps 200 --timeline most-components --tool-points --hide-docks \
+     --size 1400x900 --zoom 1.25 --screenshot "$out/cage-roadmap-view.png"
+shot "$root/scenes/cage/scene.yaml" --run-steps 200 --hide-docks --size 1400x900 --zoom 1.25 \
+     --screenshot "$out/cage-roadmap-200.png"
 # A step selected in the event log: its sample as a ghost, the roadmap as it was then.
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT

@@ -83,7 +83,7 @@ int runStudio(int argc, char** argv) {
   const QCommandLineOption solve(QStringLiteral("solve"), QStringLiteral("Solve the query (after --run-steps: from that roadmap; alone: exactly `regrasp plan`)."));
   const QCommandLineOption playAt(QStringLiteral("play-at"), QStringLiteral("Show the solution playback at fraction F (0..1)."), QStringLiteral("F"));
   const QCommandLineOption selectEvent(QStringLiteral("select-event"), QStringLiteral("Select expansion event K (0-based) in the log: ghost preview and replay."), QStringLiteral("K"));
-  const QCommandLineOption timeline(QStringLiteral("timeline"), QStringLiteral("Replay the roadmap as it was after step K."), QStringLiteral("K"));
+  const QCommandLineOption timeline(QStringLiteral("timeline"), QStringLiteral("Replay the roadmap as it was after step K ('most-components': the last step with the most components)."), QStringLiteral("K"));
   const QCommandLineOption param(QStringLiteral("param"), QStringLiteral("Set a planner parameter, e.g. alpha=0.5 (repeatable)."), QStringLiteral("NAME=VALUE"));
   const QCommandLineOption view(QStringLiteral("view"), QStringLiteral("Camera preset: iso, front, back, left, right, top."), QStringLiteral("PRESET"));
   const QCommandLineOption zoom(QStringLiteral("zoom"), QStringLiteral("Move the camera closer by factor F (> 1) after framing."), QStringLiteral("F"));
@@ -166,7 +166,12 @@ int runStudio(int argc, char** argv) {
   }
   if (cli.isSet(timeline)) {
     bool ok = false;
-    const int k = cli.value(timeline).toInt(&ok);
+    int k = cli.value(timeline).toInt(&ok);
+    if (cli.value(timeline) == QLatin1String("most-components")) {
+      int most = -1;
+      for (const auto& e : session.events())
+        if (e.componentsAfter >= most) most = e.componentsAfter, k = e.iteration, ok = true;
+    }
     if (!ok || k < 0) return fail(QStringLiteral("--timeline: expected a step, got '%1'").arg(cli.value(timeline)));
     window.eventLog()->setTimeline(k);
   }
