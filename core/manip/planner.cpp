@@ -45,6 +45,7 @@ constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
 constexpr double kStraightResolution = 0.5; // straight motions checked at 0.5 step_size, as PathValidator does
+constexpr int kExtensionTries = 10;        // extension attempts per extension expansion
 constexpr double kMinExtension = 0.03;     // m: object displacement an extension must reach to be kept
 
 bool sameClass(const CgcpConfig& a, const CgcpConfig& b) { return a.grasp == b.grasp && a.placement == b.placement; }
@@ -524,54 +525,70 @@ struct ManipulationPlanner::Impl {
     // which is where growth along CG∩CP is wanted.
     std::vector<double> weights;
     for (const auto& m : comps) weights.push_back(1.0 / static_cast<double>(m.size()));
-    const auto& members = comps[std::discrete_distribution<std::size_t>(weights.begin(), weights.end())(rng)];
-    const int from = members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(rng)];
-    const CgcpConfig base = graph.nodes()[from].config;
-    const VirtualChain& gch = scene->grasps[base.grasp].chain;
-    const VirtualChain& pch = scene->placements[base.placement].chain;
-    const int dims = gch.dimension() + pch.dimension();
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const int k = std::uniform_int_distribution<int>(0, dims - 1)(rng);
-    CgcpConfig target = base;
-    const bool grasp = k < gch.dimension();
-    if (grasp)
-      target.qGrasp[k] = gch.lower()[k] + unit(rng) * (gch.upper()[k] - gch.lower()[k]);
-    else
-      target.qPlace[k - gch.dimension()] = pch.lower()[k - gch.dimension()] +
-                                           unit(rng) * (pch.upper()[k - gch.dimension()] - pch.lower()[k - gch.dimension()]);
-    if (unit(rng) < 0.5) {
-      // The tool held still, the object sliding in the hand: the other domain's parameters are
-      // fitted, and the target is pulled back along the line to the farthest point where the
-      // fit still keeps the tool pose (a range ends the slide).
-      const Pose tool = cgcpToolTarget(*scene, base);
-      const CgcpConfig far = target;
-      auto held = [&](double lambda) {
-        if (grasp) {
-          target.qGrasp = base.qGrasp + lambda * (far.qGrasp - base.qGrasp);
-          target.qPlace = holdToolPlacement(base, target.qGrasp);
-        } else {
-          target.qPlace = base.qPlace + lambda * (far.qPlace - base.qPlace);
-          target.qGrasp = holdTool(base, target.qPlace);
-        }
-        return poseError(cgcpToolTarget(*scene, target), tool).norm() <= 1e-6;
-      };
-      if (!held(1.0)) {
-        double lo = 0.0, hi = 1.0;
-        for (int it = 0; it < 20; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (held(mid) ? lo : hi) = mid;
-        }
-        held(lo);
-      }
-    }
-    const Stopwatch sw;
-    const CgcpConfig reached = extendToward(base, target);
+    // Extensions that fail cost no Type2 test: up to kExtensionTries of them per expansion.
+    int from = -1;
+    CgcpConfig reached;
     std::vector<CgcpConfig> states;
-    const double radius = scene->object.radius();
-    const double moved = std::max(poseDisplacement(cgcpObjectPose(*scene, base), cgcpObjectPose(*scene, reached), radius),
-                                  poseDisplacement(cgcpToolTarget(*scene, base), cgcpToolTarget(*scene, reached), radius));
-    const bool grew = moved >= kMinExtension && type1.connect(reached, base, ctx, &states);
-    cgcpTime += sw.seconds();
+    bool grew = false;
+    for (int attempt = 0; attempt < kExtensionTries && !grew && !stop(); ++attempt) {
+      const auto& members = comps[std::discrete_distribution<std::size_t>(weights.begin(), weights.end())(rng)];
+      from = members[std::uniform_int_distribution<std::size_t>(0, members.size() - 1)(rng)];
+      const CgcpConfig& seed = graph.nodes()[from].config;
+      const VirtualChain& gch = scene->grasps[seed.grasp].chain;
+      const VirtualChain& pch = scene->placements[seed.placement].chain;
+      const int dims = gch.dimension() + pch.dimension();
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      const int k = std::uniform_int_distribution<int>(0, dims - 1)(rng);
+      const bool grasp = k < gch.dimension();
+      const int i = grasp ? k : k - gch.dimension();
+      const VirtualChain& ch = grasp ? gch : pch;
+      const double value = ch.lower()[i] + unit(rng) * (ch.upper()[i] - ch.lower()[i]);
+      auto param = [&](const CgcpConfig& c) { return grasp ? c.qGrasp[i] : c.qPlace[i]; };
+      // Half the time RRT's Voronoi bias: the node of that class nearest to the value along that
+      // parameter grows, so the component's frontier moves instead of its middle.
+      if (unit(rng) < 0.5) {
+        for (int n : members) {
+          const CgcpConfig& c = graph.nodes()[n].config;
+          if (sameClass(c, seed) && std::abs(param(c) - value) < std::abs(param(graph.nodes()[from].config) - value)) from = n;
+        }
+      }
+      const CgcpConfig base = graph.nodes()[from].config;
+      CgcpConfig target = base;
+      (grasp ? target.qGrasp[i] : target.qPlace[i]) = value;
+      if (unit(rng) < 0.5) {
+        // The tool held still, the object sliding in the hand: the other domain's parameters are
+        // fitted, and the target is pulled back along the line to the farthest point where the
+        // fit still keeps the tool pose (a range ends the slide).
+        const Pose tool = cgcpToolTarget(*scene, base);
+        const CgcpConfig far = target;
+        auto held = [&](double lambda) {
+          if (grasp) {
+            target.qGrasp = base.qGrasp + lambda * (far.qGrasp - base.qGrasp);
+            target.qPlace = holdToolPlacement(base, target.qGrasp);
+          } else {
+            target.qPlace = base.qPlace + lambda * (far.qPlace - base.qPlace);
+            target.qGrasp = holdTool(base, target.qPlace);
+          }
+          return poseError(cgcpToolTarget(*scene, target), tool).norm() <= 1e-6;
+        };
+        if (!held(1.0)) {
+          double lo = 0.0, hi = 1.0;
+          for (int it = 0; it < 20; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (held(mid) ? lo : hi) = mid;
+          }
+          held(lo);
+        }
+      }
+      const Stopwatch sw;
+      reached = extendToward(base, target);
+      states.clear();
+      const double radius = scene->object.radius();
+      const double moved = std::max(poseDisplacement(cgcpObjectPose(*scene, base), cgcpObjectPose(*scene, reached), radius),
+                                    poseDisplacement(cgcpToolTarget(*scene, base), cgcpToolTarget(*scene, reached), radius));
+      grew = moved >= kMinExtension && type1.connect(reached, base, ctx, &states);
+      cgcpTime += sw.seconds();
+    }
     ev.sample = reached;
     if (!grew || stop()) return finish(ev, ExpansionEvent::Outcome::Rejected);
     MgEdge grow;
