@@ -820,7 +820,8 @@ struct ManipulationPlanner::Impl {
     ensureAnchors();
     // Anchors are drawn once per query: without one at the start or the goal, no expansion can
     // connect them.
-    if (untilSolvable && !problem.empty()) return PlannerStatus::NotConnected;
+    // (A stop during the anchors leaves them incomplete: that is an abort, not a finding.)
+    if (untilSolvable && !problem.empty() && !stop()) return PlannerStatus::NotConnected;
     while (!stop()) {
       if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
       if (consecutiveFailures >= settings.ntry) return PlannerStatus::Exhausted;
