@@ -113,6 +113,15 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   if (!urdf) throw LoadError(sourceName, 0, "not a valid URDF robot (urdfdom rejected it: check links, joints and limits)");
   if (!urdf->getRoot()) throw LoadError(sourceName, 0, "URDF has no root link");
+  // urdfdom links own their children (shared_ptr) and it accepts joints that close a loop (a
+  // child that is an ancestor, or the link itself): cut the child lists on the way out so such a
+  // model does not keep itself alive.
+  struct CutChildLists {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~CutChildLists() {
+      for (auto& link : model->links_) link.second->child_links.clear();
+    }
+  } cut{urdf};
 
   RobotModel m;
   m.name_ = urdf->getName();
@@ -223,6 +232,11 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
         j.mimicOffset = uj->mimic->offset;
         j.mimicJoint = -2;  // resolved once every joint exists
       }
+      // A link reached twice has two parent joints: the joints close a loop (walking on would
+      // never end). A URDF is a tree.
+      if (m.linkByName_.count(child->name))
+        throw LoadError(sourceName, 0, "joint '" + uj->name + "' makes link '" + child->name +
+                                           "' a child twice (a loop of joints): a URDF must be a tree");
       const int ji = static_cast<int>(m.joints_.size());
       m.joints_.push_back(j);
       m.jointByName_[j.name] = ji;
@@ -233,6 +247,10 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
     }
   };
   addLink(urdf->getRoot(), -1);
+  for (const auto& link : urdf->links_)
+    if (!m.linkByName_.count(link.first))
+      throw LoadError(sourceName, 0, "link '" + link.first + "' is not connected to the root link '" + urdf->getRoot()->name +
+                                         "' (its joints form a loop): a URDF must be a tree");
 
   // Mimic targets and variables.
   for (auto& j : m.joints_) {

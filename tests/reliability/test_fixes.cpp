@@ -123,3 +123,41 @@ TEST(Fixes, DeeplyNestedResultIsRefused) {
   // Ordinary nesting (the planner's own results: 4 levels) still reads.
   EXPECT_NO_THROW(readPlanResult(*scene, writeFileAt(dir + "/good.json", good)));
 }
+
+namespace {
+
+// The bundled arm with one more joint, written in a test directory with a scene naming it.
+std::string sceneWithExtraJoint(const std::string& dir, const std::string& parent, const std::string& child) {
+  std::string urdf = readFile(sourcePath(kArmUrdf));
+  urdf = replaced(urdf, "</robot>",
+                  "  <joint name=\"loop_joint\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+                      "\"/></joint>\n</robot>");
+  writeFileAt(dir + "/robot.urdf", urdf);
+  return writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
+}
+
+}  // namespace
+
+// Fix 6: a joint from a lower link back to an upper one (a loop below the root) made the model
+// walk recurse for ever: a stack overflow (segfault). Found by fuzz_scene's neighbourhood: its
+// first leak report was a joint whose parent and child are the same link, which urdfdom accepts.
+TEST(Fixes, UrdfJointLoopIsRefused) {
+  const std::string dir = testDir();
+  const std::string scene = sceneWithExtraJoint(dir, "wrist_1_link", "upper_arm_link");
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "a child twice (a loop of joints): a URDF must be a tree")) << r.err;
+}
+
+TEST(Fixes, UrdfLinkThatIsItsOwnParentIsRefused) {
+  // Found by fuzz_scene (fuzz/regressions/scene/urdf-self-parent): wrist_2_joint's parent became
+  // wrist_2_link itself; the arm below wrist_1 was silently dropped and the scene then failed on
+  // "unknown joint variable 'wrist_2_joint'". It also leaked (the link owned itself).
+  const std::string dir = testDir();
+  std::string urdf = readFile(sourcePath(kArmUrdf));
+  urdf = replaced(urdf, "<parent link=\"wrist_1_link\"/><child link=\"wrist_2_link\"/>",
+                  "<parent link=\"wrist_2_link\"/><child link=\"wrist_2_link\"/>");
+  writeFileAt(dir + "/robot.urdf", urdf);
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "is not connected to the root link 'base_link'")) << r.err;
+}
