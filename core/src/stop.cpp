@@ -1,5 +1,7 @@
 #include "regrasp/stop.h"
 
+#include <cmath>
+
 namespace regrasp {
 
 StopCondition::StopCondition() : flag_(std::make_shared<std::atomic<bool>>(false)) {}
@@ -29,6 +31,13 @@ StopCondition StopCondition::withTimeout(double seconds) const {
   StopCondition c;
   c.flag_ = flag_;
   auto mine = pred_;
+  // A span past a century (infinity included) never ends: as nanoseconds it would overflow the
+  // clock (undefined behaviour, in practice a deadline in the past). NaN has already expired.
+  if (std::isnan(seconds)) seconds = 0.0;
+  if (seconds >= 3.0e9) {
+    c.pred_ = [mine] { return mine && mine(); };
+    return c;
+  }
   auto deadline = std::chrono::steady_clock::now() +
                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                       std::chrono::duration<double>(seconds));

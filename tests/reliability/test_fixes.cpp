@@ -8,10 +8,12 @@
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
 #include "regrasp/error.h"
 #include "regrasp/manip/manipulation_path.h"
 #include "regrasp/scene.h"
+#include "regrasp/stop.h"
 #include "reliability_support.h"
 
 using namespace regrasp;
@@ -160,4 +162,21 @@ TEST(Fixes, UrdfLinkThatIsItsOwnParentIsRefused) {
   const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "is not connected to the root link 'base_link'")) << r.err;
+}
+
+// Fix 7: StopCondition::timeout(1e300) or (infinity) converted the span to nanoseconds with
+// overflow (undefined behaviour; on x86 a deadline in the past: it stopped at once).
+TEST(Fixes, HugeTimeoutsNeverExpire) {
+  EXPECT_FALSE(StopCondition::timeout(1e300)());
+  EXPECT_FALSE(StopCondition::timeout(std::numeric_limits<double>::infinity())());
+  EXPECT_FALSE(StopCondition().withTimeout(1e12)());
+  EXPECT_FALSE(StopCondition::timeout(3600.0)());
+  EXPECT_TRUE(StopCondition::timeout(0.0)());
+  EXPECT_TRUE(StopCondition::timeout(-5.0)());
+  EXPECT_TRUE(StopCondition::timeout(std::numeric_limits<double>::quiet_NaN())());
+  // terminate() still reaches a condition without a deadline.
+  StopCondition never = StopCondition::timeout(std::numeric_limits<double>::infinity());
+  StopCondition copy = never;
+  copy.terminate();
+  EXPECT_TRUE(never());
 }
