@@ -61,10 +61,16 @@ public:
     throw LoadError(file_, line, (key.empty() ? "" : "'" + key + "': ") + what);
   }
 
+  // A mapping key as a name (a null, list or mapping key is an error, not a conversion exception).
+  std::string keyName(const YAML::Node& k, const std::string& parent) const {
+    if (!k.IsScalar()) fail(k, parent, "expected a name as key");
+    return k.Scalar();
+  }
+
   void checkKeys(const YAML::Node& n, const std::string& key, const std::set<std::string>& allowed) const {
     if (!n.IsMap()) fail(n, key, "expected a mapping");
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = keyName(kv.first, key);
       if (!allowed.count(k)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -373,7 +379,8 @@ void readSrdf(const std::string& path, Scene& s) {
 
 }  // namespace
 
-std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadOptions& options) {
+namespace {
+std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadOptions& options) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw LoadError(path, 0, "scene file not found");
   if (!S_ISREG(st.st_mode)) throw LoadError(path, 0, "scene path is not a regular file");
@@ -453,7 +460,7 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
     const YAML::Node jl = rn["joint_limits"];
     if (!jl.IsMap()) r.fail(jl, "robot.joint_limits", "expected a mapping joint: [lower, upper]");
     for (const auto& kv : jl) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = r.keyName(kv.first, "robot.joint_limits");
       const std::string key = "robot.joint_limits." + name;
       const int v = s.robot.variableIndex(name);
       if (v < 0) r.fail(kv.first, key, "unknown joint variable '" + name + "' in " + urdfPath);
@@ -611,7 +618,7 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
     const YAML::Node pl = root["planner"];
     if (!pl.IsMap()) r.fail(pl, "planner", "expected a mapping of planner parameters");
     for (const auto& kv : pl) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = r.keyName(kv.first, "planner");
       const ParameterDecl* d = findParameter(name);
       if (!d) {
         std::string list;
@@ -626,6 +633,16 @@ std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadO
     }
   }
   return scene;
+}
+}  // namespace
+
+std::shared_ptr<const Scene> loadScene(const std::string& path, const SceneLoadOptions& options) {
+  try {
+    return readScene(path, options);
+  } catch (const YAML::Exception& e) {
+    // What the typed reader above does not foresee is still bad input, at its place in the file.
+    throw LoadError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "unexpected YAML: " + e.msg);
+  }
 }
 
 }  // namespace regrasp

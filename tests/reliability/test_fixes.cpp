@@ -180,3 +180,22 @@ TEST(Fixes, HugeTimeoutsNeverExpire) {
   copy.terminate();
   EXPECT_TRUE(never());
 }
+
+// Fix 8: a mapping key that is not a name (`? ~`, `? [a]: 1`) escaped loadScene as
+// YAML::TypedBadConversion ("bad conversion", no file). Found by fuzz_scene
+// (fuzz/regressions/scene/null-key).
+TEST(Fixes, NonNameKeysAreLoadErrors) {
+  const std::string dir = testDir();
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"name: reliability base\n", "? ~\n: 1\nname: reliability base\n"},
+      {"name: reliability base\n", "? [a, b]\n: 1\nname: reliability base\n"},
+      {"    shoulder_lift_joint: [-pi, 0]\n", "    ? {a: 1}\n    : [-pi, 0]\n"},
+      {"  seed: 1\n", "  ? ~\n  : 1\n"},
+  };
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const std::string scene =
+        writeFileAt(dir + "/scene" + std::to_string(i) + ".yaml", replaced(baseScene(), variants[i].first, variants[i].second));
+    const CliRun r = runRegrasp({"info", scene});
+    EXPECT_TRUE(isLoadErrorLine(r, scene + ":", "expected a name as key")) << r.err;
+  }
+}
