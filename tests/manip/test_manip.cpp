@@ -219,3 +219,27 @@ TEST(ManipulationPlanner, ResultJsonRoundTrips) {
   ASSERT_EQ(back.path.segments.size(), r.path.segments.size());
   EXPECT_EQ(toJson(*s, back)["segments"], toJson(*s, r)["segments"]);
 }
+
+TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
+  auto s = scene("cage");
+  PlannerSettings p = s->planner;
+  p.seed = 1;
+  p.timeLimit = 300;  // generous: CI machines are slower than the figures in docs/benchmarks.md
+  ManipulationPlanner planner(s, p);
+  const PlanResult r = planner.solve(StopCondition());
+  ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;
+  PathValidator v(s);
+  const auto report = v.validate(r);
+  EXPECT_TRUE(report.valid) << report.first.describe();
+  // Count the releases with the bar still under the cage's roof (|x - 0.45| < 0.06, y < 0.24):
+  // each is a re-grasp through the passage.
+  int inCage = 0;
+  for (std::size_t k = 1; k < r.path.segments.size(); ++k) {  // segment 0 starts there: no release
+    const Segment& seg = r.path.segments[k];
+    if (seg.kind != Segment::Kind::Transit) continue;
+    const Vec3 at = s->placements[seg.domain].objectPose(seg.params).translation();
+    if (std::abs(at.x() - 0.45) < 0.06 && at.y() < 0.24 && at.y() > -0.25) ++inCage;
+  }
+  EXPECT_GE(r.path.regrasps(), 3);
+  EXPECT_GE(inCage, 3) << "the bar was released inside the cage only " << inCage << " times";
+}
