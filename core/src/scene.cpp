@@ -218,8 +218,17 @@ std::string dirOf(const std::string& p) {
   return s == std::string::npos ? "." : p.substr(0, s);
 }
 
+// What the shapes of one scene may add up to. YAML aliases repeat a list for free (a thousand
+// obstacles naming one list of a thousand shapes, or one mesh), so a small file could otherwise
+// ask for any number of geometries: count what is built.
+struct ShapeBudget {
+  static constexpr std::size_t kMaxShapes = 100000;
+  static constexpr std::size_t kMaxTriangles = 20000000;
+  std::size_t shapes = 0, triangles = 0;
+};
+
 std::vector<Geometry> readShapes(const Reader& r, const YAML::Node& owner, const std::string& key,
-                                 const PathResolver& resolver, const MeshLoadOptions& meshOptions) {
+                                 const PathResolver& resolver, const MeshLoadOptions& meshOptions, ShapeBudget& budget) {
   std::vector<YAML::Node> list;
   std::vector<std::string> keys;
   if (owner["shape"] && owner["shapes"]) r.fail(owner, key, "give either shape or shapes, not both");
@@ -277,6 +286,10 @@ std::vector<Geometry> readShapes(const Reader& r, const YAML::Node& owner, const
       if (c.size() != 3 && c.size() != 4) r.fail(n["color"], k + ".color", "expected [r, g, b] or [r, g, b, a]");
       g.rgba = Eigen::Vector4d(c[0], c[1], c[2], c.size() == 4 ? c[3] : 1.0);
     }
+    if (++budget.shapes > ShapeBudget::kMaxShapes)
+      r.fail(n, k, "the scene has more than " + std::to_string(ShapeBudget::kMaxShapes) + " shapes (YAML aliases repeat lists)");
+    if (g.shape.mesh && (budget.triangles += g.shape.mesh->triangles.size()) > ShapeBudget::kMaxTriangles)
+      r.fail(n, k, "the scene's meshes have more than " + std::to_string(ShapeBudget::kMaxTriangles) + " triangles");
     out.push_back(g);
   }
   return out;
@@ -525,6 +538,7 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
       s.activeVariables.push_back(v);
 
   // Obstacles.
+  ShapeBudget budget;
   if (root["obstacles"]) {
     const YAML::Node on = root["obstacles"];
     if (!on.IsSequence()) r.fail(on, "obstacles", "expected a list of obstacles");
@@ -535,7 +549,7 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
       o.name = on[i]["name"] ? r.string(on[i]["name"], k + ".name") : "obstacle" + std::to_string(i);
       if (s.obstacleIndex(o.name) >= 0) r.fail(on[i]["name"], k + ".name", "duplicate obstacle name '" + o.name + "'");
       o.pose = r.pose(on[i]["pose"], k + ".pose");
-      o.geometries = readShapes(r, on[i], k, resolver, {});
+      o.geometries = readShapes(r, on[i], k, resolver, {}, budget);
       s.obstacles.push_back(std::move(o));
     }
   }
@@ -544,7 +558,7 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
   const YAML::Node obn = r.required(root, "", "object");
   r.checkKeys(obn, "object", {"name", "shape", "shapes"});
   s.object.name = obn["name"] ? r.string(obn["name"], "object.name") : "object";
-  s.object.geometries = readShapes(r, obn, "object", resolver, {});
+  s.object.geometries = readShapes(r, obn, "object", resolver, {}, budget);
 
   // Grasp domains.
   const YAML::Node gn = r.required(root, "", "grasps");

@@ -199,3 +199,19 @@ TEST(Fixes, NonNameKeysAreLoadErrors) {
     EXPECT_TRUE(isLoadErrorLine(r, scene + ":", "expected a name as key")) << r.err;
   }
 }
+
+// Fix 9: YAML aliases multiply shapes for free: a 58 KB scene of 1000 obstacles naming one list
+// of 1000 boxes built a million geometries (10 s, 1.1 GB); at 16 MiB, ~10^11. The loader now
+// counts the shapes (and mesh triangles) it builds.
+TEST(Fixes, AliasedShapeListsAreBounded) {
+  const std::string dir = testDir();
+  std::string list = "    shapes: &L [&b {type: box, size: [0.01, 0.01, 0.01]}";
+  for (int i = 1; i < 1000; ++i) list += ", *b";
+  std::string obstacles = "obstacles:\n  - name: o0\n    pose: {xyz: [3, 3, 3]}\n" + list + "]\n";
+  for (int i = 1; i < 1000; ++i) obstacles += "  - {name: o" + std::to_string(i) + ", pose: {xyz: [3, 3, 3]}, shapes: *L}\n";
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), "obstacles:\n", obstacles));
+  const double before = peakRssMiB();
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, scene + ":", "the scene has more than 100000 shapes")) << r.err;
+  EXPECT_LT(peakRssMiB() - before, 200.0);
+}
