@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
@@ -44,6 +45,52 @@ Pose toPose(const urdf::Pose& p) {
   t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
   t.translation() = Vec3(p.position.x, p.position.y, p.position.z);
   return t;
+}
+
+// The joint graph of a URDF, checked on the XML before urdfdom sees it: urdfdom links its tree
+// before checking it (a loop of joints then keeps itself alive: a leak), and a deep chain would
+// exhaust the stack of any recursive walk (urdfdom's destructor, the model walk below).
+void checkJointTree(const tinyxml2::XMLDocument& doc, const std::string& sourceName) {
+  constexpr int kMaxLinks = 1000;  // real robots have tens to a few hundred
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;  // urdfdom says what is missing
+  int links = 0;
+  for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link"))
+    if (++links > kMaxLinks)
+      throw LoadError(sourceName, l->GetLineNum(), "more than " + std::to_string(kMaxLinks) + " links");
+  struct Parent {
+    std::string link, joint;
+  };
+  std::map<std::string, Parent> parentOf;  // child link -> its parent link and joint
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* p = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* c = j->FirstChildElement("child");
+    const char* parent = p ? p->Attribute("link") : nullptr;
+    const char* child = c ? c->Attribute("link") : nullptr;
+    const std::string name = j->Attribute("name") ? j->Attribute("name") : "";
+    if (!parent || !child) continue;  // urdfdom reports it
+    if (std::string(parent) == child)
+      throw LoadError(sourceName, j->GetLineNum(), "joint '" + name + "': link '" + child + "' is its own parent");
+    const auto [it, fresh] = parentOf.emplace(child, Parent{parent, name});
+    if (!fresh)
+      throw LoadError(sourceName, j->GetLineNum(), "link '" + std::string(child) + "' is the child of two joints, '" +
+                                                       it->second.joint + "' and '" + name + "': a URDF is a tree");
+  }
+  // Follow each link's parents up to a root; a link met again on the same walk closes a loop.
+  std::map<std::string, int> seen;  // 1: on the current walk, 2: leads to a root
+  for (const auto& entry : parentOf) {
+    std::vector<std::string> walk;
+    std::string link = entry.first;
+    for (auto it = parentOf.find(link); it != parentOf.end() && seen[link] == 0; it = parentOf.find(link)) {
+      seen[link] = 1;
+      walk.push_back(link);
+      link = it->second.link;
+    }
+    if (seen[link] == 1)
+      throw LoadError(sourceName, 0, "the joints above link '" + link + "' form a loop (joint '" + parentOf.at(link).joint +
+                                         "'): a URDF is a tree");
+    for (const auto& w : walk) seen[w] = 2;
+  }
 }
 
 }  // namespace
@@ -109,6 +156,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const std::string&
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
     throw LoadError(sourceName, doc.ErrorLineNum(), std::string("XML syntax error: ") + doc.ErrorStr());
+  checkJointTree(doc, sourceName);
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   if (!urdf) throw LoadError(sourceName, 0, "not a valid URDF robot (urdfdom rejected it: check links, joints and limits)");

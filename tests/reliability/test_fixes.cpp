@@ -147,7 +147,10 @@ TEST(Fixes, UrdfJointLoopIsRefused) {
   const std::string dir = testDir();
   const std::string scene = sceneWithExtraJoint(dir, "wrist_1_link", "upper_arm_link");
   const CliRun r = runRegrasp({"info", scene});
-  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "a child twice (a loop of joints): a URDF must be a tree")) << r.err;
+  // Since fix 10 the XML check names both joints, at the second one's line.
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf:",
+                              "link 'upper_arm_link' is the child of two joints, 'shoulder_lift_joint' and 'loop_joint'"))
+      << r.err;
 }
 
 TEST(Fixes, UrdfLinkThatIsItsOwnParentIsRefused) {
@@ -161,7 +164,8 @@ TEST(Fixes, UrdfLinkThatIsItsOwnParentIsRefused) {
   writeFileAt(dir + "/robot.urdf", urdf);
   const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
   const CliRun r = runRegrasp({"info", scene});
-  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "is not connected to the root link 'base_link'")) << r.err;
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf:", "joint 'wrist_2_joint': link 'wrist_2_link' is its own parent"))
+      << r.err;
 }
 
 // Fix 7: StopCondition::timeout(1e300) or (infinity) converted the span to nanoseconds with
@@ -214,4 +218,48 @@ TEST(Fixes, AliasedShapeListsAreBounded) {
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, scene + ":", "the scene has more than 100000 shapes")) << r.err;
   EXPECT_LT(peakRssMiB() - before, 200.0);
+}
+
+namespace {
+
+// A URDF of `n` links in one chain of fixed joints.
+std::string chainUrdf(int n) {
+  std::string u = "<?xml version=\"1.0\"?>\n<robot name=\"chain\">\n";
+  for (int i = 0; i < n; ++i) u += "<link name=\"l" + std::to_string(i) + "\"/>\n";
+  for (int i = 1; i < n; ++i)
+    u += "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"l" + std::to_string(i - 1) +
+         "\"/><child link=\"l" + std::to_string(i) + "\"/></joint>\n";
+  return u + "</robot>\n";
+}
+
+}  // namespace
+
+// Fix 10: a chain of 10,000 links (1 MB of URDF) overflowed the stack in the recursive model
+// walk (segfault in Release; 100,000 links in 10 MB likewise). At most 1000 links now, checked
+// on the XML; the joint graph (one parent per link, no loops) is checked there too, before
+// urdfdom builds a tree that loops and leaks (found by fuzz_scene:
+// fuzz/regressions/scene/urdf-self-loop-leak).
+TEST(Fixes, DeepUrdfChainIsRefused) {
+  const std::string dir = testDir();
+  writeFileAt(dir + "/chain.urdf", chainUrdf(100000));
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "chain.urdf"));
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/chain.urdf:", "more than 1000 links")) << r.err;
+  // The longest chain allowed loads (and the scene fails later, on its arm's joint names).
+  writeFileAt(dir + "/chain.urdf", chainUrdf(1000));
+  const CliRun ok = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(ok, scene + ":", "unknown joint variable 'shoulder_lift_joint'")) << ok.err;
+}
+
+TEST(Fixes, UrdfJointLoopOffTheTreeIsRefused) {
+  const std::string dir = testDir();
+  std::string urdf = readFile(sourcePath(kArmUrdf));
+  urdf = replaced(urdf, "</robot>",
+                  "  <link name=\"a\"/><link name=\"b\"/>\n"
+                  "  <joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+                  "  <joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>");
+  writeFileAt(dir + "/robot.urdf", urdf);
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "form a loop")) << r.err;
 }
