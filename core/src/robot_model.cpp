@@ -91,6 +91,21 @@ void checkJointTree(const tinyxml2::XMLDocument& doc, const std::string& sourceN
                                          "'): a URDF is a tree");
     for (const auto& w : walk) seen[w] = 2;
   }
+  // Mimic joints that end up mimicking themselves have no value at all (kinematics would find
+  // out only when it first runs).
+  std::map<std::string, std::pair<std::string, int>> mimics;  // joint -> (joint it mimics, line)
+  for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* m = j->FirstChildElement("mimic");
+    if (m && j->Attribute("name") && m->Attribute("joint")) mimics[j->Attribute("name")] = {m->Attribute("joint"), j->GetLineNum()};
+  }
+  for (const auto& entry : mimics) {
+    std::string joint = entry.first;
+    for (std::size_t steps = 0; mimics.count(joint); ++steps) {
+      if (steps > mimics.size())
+        throw LoadError(sourceName, entry.second.second, "joint '" + entry.first + "' mimics itself through a loop of mimic joints");
+      joint = mimics.at(joint).first;
+    }
+  }
 }
 
 }  // namespace

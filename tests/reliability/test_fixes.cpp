@@ -263,3 +263,19 @@ TEST(Fixes, UrdfJointLoopOffTheTreeIsRefused) {
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf", "form a loop")) << r.err;
 }
+
+// Fix 11: joints mimicking each other in a loop loaded, and forward kinematics then threw
+// std::runtime_error ("error: mimic joints form a cycle", without the file) from `info` and
+// `plan`. Now a LoadError at the joint's line.
+TEST(Fixes, MimicLoopIsALoadError) {
+  const std::string dir = testDir();
+  std::string urdf = readFile(sourcePath(kArmUrdf));
+  urdf = replaced(urdf, "<joint name=\"elbow_joint\" type=\"revolute\">",
+                  "<joint name=\"elbow_joint\" type=\"revolute\"><mimic joint=\"wrist_1_joint\"/>");
+  urdf = replaced(urdf, "<joint name=\"wrist_1_joint\" type=\"revolute\">",
+                  "<joint name=\"wrist_1_joint\" type=\"revolute\"><mimic joint=\"elbow_joint\"/>");
+  writeFileAt(dir + "/robot.urdf", urdf);
+  const std::string scene = writeFileAt(dir + "/scene.yaml", replaced(baseScene(), sourcePath(kArmUrdf), "robot.urdf"));
+  const CliRun r = runRegrasp({"info", scene});
+  EXPECT_TRUE(isLoadErrorLine(r, dir + "/robot.urdf:", "mimics itself through a loop of mimic joints")) << r.err;
+}
