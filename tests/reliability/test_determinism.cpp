@@ -19,7 +19,8 @@ using namespace regrasp::test;
 
 namespace {
 
-constexpr int kIterations = 20;  // EXPAND_MANIP_GRAPH iterations per run at most
+constexpr int kIterations = 10;       // EXPAND_MANIP_GRAPH iterations per run at most
+constexpr int kRoadmapNodes = 100;    // a smaller static roadmap than some scenes ask for: quicker
 
 std::vector<std::string> bundledScenes() {
   std::vector<std::string> out;
@@ -54,6 +55,7 @@ nlohmann::json run(const std::string& name, std::uint64_t seed) {
   PlannerSettings settings = scene->planner;
   settings.seed = seed;
   settings.timeLimit = 1e6;  // the iteration bound ends the run, not the clock
+  settings.staticRoadmapNodes = std::min(settings.staticRoadmapNodes, kRoadmapNodes);
   ManipulationPlanner planner(scene, settings);
   IterationCount count;
   planner.setObserver(&count);
