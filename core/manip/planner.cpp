@@ -64,7 +64,7 @@ struct ManipulationPlanner::Impl {
   std::mt19937_64 rng;
   ManipulationGraph graph;
   PlannerObserver* observer = nullptr;
-  StopCondition stop;  // of the running call (expand uses the last one given)
+  StopCondition stop;  // of the running public call
   Stopwatch clock;
   double cgcpTime = 0, connectionTime = 0;
   std::uint64_t transitTransferPaths = 0;
@@ -612,7 +612,7 @@ struct ManipulationPlanner::Impl {
   }
 
   // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------
-  ExpansionEvent expand() {
+  ExpansionEvent expandOnce() {
     ExpansionEvent ev;
     ev.iteration = ++iterations;
     ensureAnchors();
@@ -642,7 +642,7 @@ struct ManipulationPlanner::Impl {
       return ev;
     };
     if (draws.empty()) {
-      ++consecutiveFailures;
+      if (!stop()) ++consecutiveFailures;  // a stopped draw says nothing of the coverage
       return finish(ExpansionEvent::Outcome::NoSample);
     }
     const CgcpConfig q = draws[std::uniform_int_distribution<std::size_t>(0, draws.size() - 1)(rng)];
@@ -825,7 +825,7 @@ struct ManipulationPlanner::Impl {
     while (!stop()) {
       if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
       if (consecutiveFailures >= settings.ntry) return PlannerStatus::Exhausted;
-      expand();
+      expandOnce();
     }
     if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
     return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout;
@@ -925,7 +925,10 @@ ManipulationPlanner::ManipulationPlanner(std::shared_ptr<const Scene> scene, con
 ManipulationPlanner::~ManipulationPlanner() = default;
 
 void ManipulationPlanner::setObserver(PlannerObserver* observer) { impl_->observer = observer; }
-ExpansionEvent ManipulationPlanner::expand() { return impl_->expand(); }
+ExpansionEvent ManipulationPlanner::expand(const StopCondition& stop) {
+  impl_->stop = stop;
+  return impl_->expandOnce();
+}
 PlannerStatus ManipulationPlanner::buildGraph(const StopCondition& stop, bool untilSolvable) {
   return impl_->build(stop, untilSolvable);
 }

@@ -8,7 +8,7 @@ public:
   ManipulationBackend(std::shared_ptr<const Scene> scene, const PlannerSettings& settings)
       : planner_(std::move(scene), settings) {}
   void setObserver(PlannerObserver* observer) override { planner_.setObserver(observer); }
-  ExpansionEvent expand() override { return planner_.expand(); }
+  ExpansionEvent expand(const StopCondition& stop) override { return planner_.expand(stop); }
   PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable) override {
     return planner_.buildGraph(stop, untilSolvable);
   }

@@ -52,7 +52,6 @@ void PlannerWorker::reset(int generation, std::shared_ptr<const Scene> scene,
                           PlannerSettings settings) {
   generation_ = generation;
   planner_.reset();
-  queryDeadlineKept_ = false;
   pending_.clear();
   scene_ = std::move(scene);
   settings_ = settings;
@@ -101,34 +100,19 @@ void PlannerWorker::expand(int generation, int count, StopCondition stop) {
       arm(stop, settings_.timeLimit);
       observing_ = true;
       const PlannerStatus built = planner_->buildGraph(plannerStop_, false);
-      queryDeadlineKept_ = false;
       status = built == PlannerStatus::Exhausted
                    ? QStringLiteral("converged (%1 consecutive failures)").arg(settings_.ntry)
                : stop.terminated() ? QStringLiteral("stopped")
                                    : QStringLiteral("time limit");
     } else {
-      // Exactly `count` iterations (Step, --run-steps), whatever the coverage.
-      if (queryDeadlineKept_) {
-        // The planner's expand() polls the condition of its last call, and a query adds its own
-        // deadline to it, which would end every later step once the time limit has passed. A
-        // buildGraph that stops at once (anchors exist after a query, so it does nothing else)
-        // hands it our condition again, which reads "go on" when disarmed.
-        StopCondition now;
-        now.terminate();
-        arm(now, 0.0);
-        planner_->buildGraph(plannerStop_, false);
-        queryDeadlineKept_ = false;
-      }
+      // Exactly `count` iterations (Step, --run-steps), whatever the coverage; each polls the
+      // command's condition inside it, so Stop does not wait for a long iteration to end.
       arm(stop, 0.0);
-      status = QStringLiteral("done");
-      for (int i = 0; i < count; ++i) {
-        if (stop()) {
-          status = QStringLiteral("stopped");
-          break;
-        }
-        pending_.push_back(planner_->expand());
+      for (int i = 0; i < count && !stop(); ++i) {
+        pending_.push_back(planner_->expand(plannerStop_));
         flush(generation, false);
       }
+      status = stop.terminated() ? QStringLiteral("stopped") : QStringLiteral("done");
     }
     disarm();
     flush(generation, true);
@@ -146,7 +130,6 @@ void PlannerWorker::solve(int generation, StopCondition stop) {
     arm(stop, 0.0);  // the planner applies its own time limit to a query
     observing_ = true;
     PlanResult result = planner_->solve(plannerStop_);
-    queryDeadlineKept_ = true;
     disarm();
     flush(generation, true);
     const QString status = QString::fromStdString(result.status);

@@ -59,8 +59,8 @@ ExpansionEvent added(int iteration, int node) {
 
 /// A planner whose every step takes `stepMs` of (simulated) work and adds a node every other step:
 /// odd nodes link to the previous node, so components are known in advance. Records the thread
-/// it runs on. Like the real planner, expand() polls the condition of the last buildGraph/solve
-/// call (a query's with a deadline added), and samples nothing once that condition says stop.
+/// it runs on. Like the real planner, expand() polls the condition it is given during its work
+/// (every millisecond) and adds nothing when that condition says stop.
 class ScriptedPlanner final : public PlannerBackend {
 public:
   ScriptedPlanner(int stepMs, int ntry, std::atomic<int>* constructed, std::atomic<bool>* ranOnGuiThread,
@@ -70,12 +70,12 @@ public:
     note();
   }
   void setObserver(PlannerObserver* o) override { observer_ = o; }
-  ExpansionEvent expand() override {
+  ExpansionEvent expand(const StopCondition& stop) override {
     note();
-    std::this_thread::sleep_for(std::chrono::milliseconds(stepMs_));
+    for (int ms = 0; ms < stepMs_ && !stop(); ++ms) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ExpansionEvent e;
     e.iteration = ++iterations_;
-    if (kept_()) {
+    if (stop()) {
       e.outcome = ExpansionEvent::Outcome::NoSample;
       ++failures_;
     } else if (e.iteration % 2 == 0) {
@@ -96,11 +96,10 @@ public:
   }
   /// Like the real one: until stop, ntry consecutive failures, or (untilSolvable) 3 nodes.
   PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable) override {
-    kept_ = stop;
     while (!stop()) {
       if (untilSolvable && nodes_.size() >= 3) return PlannerStatus::Solved;
       if (failures_ >= ntry_) return PlannerStatus::Exhausted;
-      const ExpansionEvent e = expand();
+      const ExpansionEvent e = expand(stop);
       if (observer_) observer_->onExpansion(e);
     }
     return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout;
@@ -110,7 +109,6 @@ public:
     PlanResult r;
     r.solved = buildGraph(stop, true) == PlannerStatus::Solved;
     r.status = r.solved ? "solved" : "not_connected";
-    kept_ = stop.withTimeout(0.0);  // the query's deadline stays behind, already passed
     return r;
   }
   RoadmapSnapshot snapshot() const override {
@@ -138,7 +136,6 @@ private:
   std::atomic<bool>* ranOnGuiThread_;
   QThread* guiThread_;
   PlannerObserver* observer_ = nullptr;
-  StopCondition kept_;
   int iterations_ = 0, failures_ = 0;
   std::vector<RoadmapSnapshot::Node> nodes_;
   std::vector<RoadmapSnapshot::Edge> edges_;
@@ -454,6 +451,30 @@ private slots:
     session.runSteps(2);
     QVERIFY(waitIdle(session));
     QCOMPARE(session.stats().iterations, before + 2);
+  }
+
+  void stopDuringASingleLongStepEndsItPromptly() {
+    // One step of 3 s of work: Stop must not wait for it (the planner polls the step's condition).
+    PlanningSession session(scripted(3000));
+    session.setScene(cage_);
+    QVERIFY(waitIdle(session));
+    session.step();
+    QElapsedTimer clock;
+    clock.start();
+    while (clock.elapsed() < 100) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    QVERIFY(session.busy());
+    session.stop();
+    QVERIFY(waitIdle(session, 5000));
+    qInfo("stop latency during a 3 s step: %.1f ms", session.lastStopLatency());
+    QVERIFY2(session.lastStopLatency() >= 0 && session.lastStopLatency() < 100, "Stop must respond in < 100 ms");
+    QCOMPARE(session.lastStatus(), QStringLiteral("stopped"));
+    QCOMPARE(session.stats().iterations, 1);
+    QCOMPARE(session.snapshot()->nodes.size(), std::size_t(0));  // the stopped step added nothing
+    // The next Step is not stopped by the last command's condition.
+    session.step();
+    QVERIFY(waitIdle(session, 10000));
+    QCOMPARE(session.lastStatus(), QStringLiteral("done"));
+    QCOMPARE(session.stats().iterations, 2);
   }
 
   void runConvergesAfterNtryFailuresAndResetStartsOver() {

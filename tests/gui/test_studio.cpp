@@ -240,6 +240,33 @@ private slots:
     QCOMPARE(window_->drawnRoadmapNodes(), 0);
   }
 
+  void stopDuringAStepIsPrompt() {
+    // The first Step of a fresh planner builds the static roadmap (seconds), later ones run
+    // connection queries: Stop must not wait for either.
+    PlanningSession& s = window_->session();
+    s.reset();
+    QVERIFY(waitIdle(s, 60000));
+    int measured = 0;
+    double worst = 0;
+    for (int k = 0; k < 10 && measured < 3; ++k) {
+      s.step();
+      QElapsedTimer clock;
+      clock.start();
+      while (clock.elapsed() < 20) QCoreApplication::processEvents(QEventLoop::AllEvents, 2);
+      if (!s.busy()) continue;  // a short step: nothing to stop
+      s.stop();
+      QVERIFY(waitIdle(s, 10000));
+      if (s.lastStatus() == QLatin1String("done")) continue;  // it ended as Stop was pressed
+      QCOMPARE(s.lastStatus(), QStringLiteral("stopped"));
+      worst = std::max(worst, s.lastStopLatency());
+      ++measured;
+    }
+    qInfo("Stop during a Step: %d measured, worst latency %.1f ms", measured, worst);
+    QVERIFY2(measured > 0, "no step lasted 20 ms: nothing was measured");
+    QVERIFY2(worst < 100, "Stop must respond in < 100 ms");
+    QCOMPARE(window_->drawnRoadmapNodes(), static_cast<int>(s.snapshot()->nodes.size()));
+  }
+
   void solveMatchesTheCliForTheSameSeedAndPlaysTheResult() {
     MainWindowOptions o;
     o.interactive = false;

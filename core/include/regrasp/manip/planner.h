@@ -80,8 +80,9 @@ public:
   ~ManipulationPlanner();
 
   void setObserver(PlannerObserver* observer);
-  /// One EXPAND_MANIP_GRAPH iteration.
-  ExpansionEvent expand();
+  /// One EXPAND_MANIP_GRAPH iteration, polling `stop` inside it (the studio's Stop during a Step);
+  /// a stopped iteration adds nothing and reports Rejected or NoSample.
+  ExpansionEvent expand(const StopCondition& stop = StopCondition());
   /// Expands until ntry consecutive failures, `stop`, or (with `untilSolvable`) start and goal
   /// connect through the graph.
   PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable = true);

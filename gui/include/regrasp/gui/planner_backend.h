@@ -13,7 +13,7 @@ class PlannerBackend {
 public:
   virtual ~PlannerBackend() = default;
   virtual void setObserver(PlannerObserver* observer) = 0;
-  virtual ExpansionEvent expand() = 0;
+  virtual ExpansionEvent expand(const StopCondition& stop) = 0;
   virtual PlannerStatus buildGraph(const StopCondition& stop, bool untilSolvable) = 0;
   virtual PlanResult solve(const StopCondition& stop) = 0;
   virtual RoadmapSnapshot snapshot() const = 0;

@@ -65,14 +65,12 @@ private:
   QElapsedTimer sinceReport_;
   int generation_ = 0;
   bool observing_ = false;  // record observer events (buildGraph) but not expand()'s own
-  // The condition handed to the planner. The planner keeps the last one it was given and polls it
-  // inside later expand() calls too, so it must read "go on" once the command is over: it
-  // forwards to the current command's condition while one is armed, and is false otherwise.
+  // The condition handed to the planner: the current command's condition (and deadline) while one
+  // is armed, "go on" otherwise.
   StopCondition plannerStop_;
   std::optional<StopCondition> armed_;
   std::optional<Stopwatch> armedClock_;
   double armedLimit_ = 0.0;
-  bool queryDeadlineKept_ = false;  // the planner's kept condition is a query's (with a deadline)
 };
 
 /// The studio's handle on the planner: owns the worker thread, keeps the event log, the latest
