@@ -222,6 +222,8 @@ struct ConnectionPlanner::Impl {
     if (isQueryEdge(e)) return queryEdges[e - roadmap.edgeCount()].steps;
     return query->object.kind == ObjectState::Kind::Grasped ? stepsCarry[e] : stepsTransit[e];
   }
+  /// Roadmap edge e in a transfer query: checked at the carrying resolution.
+  bool carrying(int e) const { return !isQueryEdge(e) && query->object.kind == ObjectState::Kind::Grasped; }
   /// Price of checking one more state of unknown edge e (0 when no check will be needed).
   double price(int e) {
     if (isQueryEdge(e)) return 1.0;
@@ -236,7 +238,7 @@ struct ConnectionPlanner::Impl {
     const EdgeLabel l = edgeLabel[e];
     if (l == EdgeLabel::Unrepairable) return std::numeric_limits<double>::infinity();
     const double n = steps(e);
-    if (blocked(e) || (!isQueryEdge(e) && query->object.kind == ObjectState::Kind::Grasped && !roadmap.edge(e).carryValid))
+    if (blocked(e) || (carrying(e) && roadmap.edge(e).carry == StaticRoadmap::Carry::Invalid))
       return kBlockedFactor * n + kRepairChecks;
     if (l == EdgeLabel::Free) return kTraversal * n;
     double left = n;  // states still to check
@@ -355,12 +357,14 @@ struct ConnectionPlanner::Impl {
       p.scope = CheckScope::Full;  // a new motion: robot and object
     } else {
       if (object.kind == ObjectState::Kind::Absent) return settle(e, true);
-      if (object.kind == ObjectState::Kind::Grasped && !roadmap.edge(e).carryValid) return settle(e, false);
+      const StaticRoadmap::Carry carry = roadmap.edge(e).carry;
+      if (carrying(e) && carry == StaticRoadmap::Carry::Invalid) return settle(e, false);
       if (cullByBoxes && culled(e)) {
         ++result.edgesCulled;
         return settle(e, true);
       }
-      p.scope = CheckScope::ObjectOnly;
+      // Carrying states of an edge no transfer has checked yet: the robot's pairs too.
+      p.scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
     p.steps = segmentSteps(motion, qa, qb, object, settings.stepSize);
     p.order = bisectionOrder(p.steps);
@@ -374,11 +378,19 @@ struct ConnectionPlanner::Impl {
     const auto [a, b] = ends(e);
     const VectorX &qa = vertex(a), &qb = vertex(b);
     const RobotModel& model = world.scene().robot;
+    const bool settlesCarry = carrying(e) && p.scope == CheckScope::Full;
     for (std::size_t k = 0; k < count && p.next < p.order.size(); ++k, ++p.next) {
       const VectorX q = model.interpolate(qa, qb, static_cast<double>(p.order[p.next]) / p.steps);
-      if (!stateValid(*ctx, q, query->object, p.scope)) return settle(e, false);
+      if (!stateValid(*ctx, q, query->object, p.scope)) {
+        // Blocked by the object, or by the robot alone (then for every later transfer too).
+        if (settlesCarry && !ctx->robotValid(q)) roadmap.setCarry(e, StaticRoadmap::Carry::Invalid);
+        return settle(e, false);
+      }
     }
-    if (p.next == p.order.size()) settle(e, true);
+    if (p.next == p.order.size()) {
+      if (settlesCarry) roadmap.setCarry(e, StaticRoadmap::Carry::Valid);
+      settle(e, true);
+    }
   }
 
   /// Labels what is unknown along a path: its nodes, then its edges coarse to fine together

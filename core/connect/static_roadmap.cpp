@@ -32,7 +32,7 @@ int StaticRoadmap::findEdge(int a, int b) const {
   return -1;
 }
 
-int StaticRoadmap::addEdge(int a, int b, bool carryValid, const std::vector<Eigen::AlignedBox3d>& sweep) {
+int StaticRoadmap::addEdge(int a, int b, Carry carry, const std::vector<Eigen::AlignedBox3d>& sweep) {
   if (a < 0 || b < 0 || a >= nodeCount() || b >= nodeCount() || a == b)
     throw std::invalid_argument("StaticRoadmap::addEdge: bad node pair " + std::to_string(a) + "-" + std::to_string(b));
   if (static_cast<int>(sweep.size()) != bodies_)
@@ -40,7 +40,7 @@ int StaticRoadmap::addEdge(int a, int b, bool carryValid, const std::vector<Eige
                                 std::to_string(bodies_) + " bodies");
   if (int e = findEdge(a, b); e >= 0) return e;
   const int e = edgeCount();
-  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b]), carryValid});
+  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b]), carry});
   adjacency_[a].emplace_back(b, e);
   adjacency_[b].emplace_back(a, e);
   edgeSweeps_.insert(edgeSweeps_.end(), sweep.begin(), sweep.end());
@@ -119,7 +119,7 @@ void StaticRoadmap::save(const std::string& file, std::uint64_t key) const {
     for (int k = 0; k < m; ++k) {
       put(os, static_cast<std::int32_t>(edges_[k].a));
       put(os, static_cast<std::int32_t>(edges_[k].b));
-      put(os, static_cast<std::uint8_t>(edges_[k].carryValid));
+      put(os, static_cast<std::uint8_t>(edges_[k].carry));
       for (int i = 0; i < bodies; ++i) putBox(os, edgeSweep(k)[i]);
     }
     if (!os) throw std::runtime_error("cannot write roadmap cache " + tmp);
@@ -152,11 +152,11 @@ std::optional<StaticRoadmap> StaticRoadmap::load(const std::string& file, std::u
   for (int k = 0; k < m; ++k) {
     std::int32_t a = 0, b = 0;
     std::uint8_t carry = 0;
-    if (!get(is, a) || !get(is, b) || !get(is, carry) || a < 0 || b < 0 || a >= n || b >= n || a == b)
+    if (!get(is, a) || !get(is, b) || !get(is, carry) || carry > 2 || a < 0 || b < 0 || a >= n || b >= n || a == b)
       return std::nullopt;
     for (auto& box : boxes)
       if (!getBox(is, box)) return std::nullopt;
-    roadmap.addEdge(a, b, carry != 0, boxes);
+    roadmap.addEdge(a, b, static_cast<Carry>(carry), boxes);
   }
   roadmap.index_.rebuild();
   return roadmap;
@@ -186,11 +186,8 @@ namespace {
 constexpr double kSweepMargin = 1e-6;
 
 /// Bisection over the interior states of a -> b with n sub-steps (the states segmentValid
-/// visits), robot-only; extends `sweep` by the link-body AABBs of each state. `skip(i)` leaves
-/// out states already checked.
-template <typename Skip>
-bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n, std::vector<Eigen::AlignedBox3d>* sweep,
-                 Skip&& skip) {
+/// visits), robot-only; extends `sweep` by the link-body AABBs of each state.
+bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n, std::vector<Eigen::AlignedBox3d>& sweep) {
   const RobotModel& model = ctx.scene().robot;
   const CollisionWorld& world = ctx.world();
   std::vector<std::pair<int, int>> intervals{{0, n}};
@@ -200,14 +197,11 @@ bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int 
     const int mid = (lo + hi) / 2;
     intervals.emplace_back(lo, mid);
     intervals.emplace_back(mid, hi);
-    if (skip(mid)) continue;
     if (!ctx.robotValid(model.interpolate(a, b, static_cast<double>(mid) / n))) return false;
-    if (sweep) {
-      const KinematicsData& kin = ctx.kinematics();
-      for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
-        const auto& body = world.linkBodies[i];
-        (*sweep)[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
-      }
+    const KinematicsData& kin = ctx.kinematics();
+    for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+      const auto& body = world.linkBodies[i];
+      sweep[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
     }
   }
   return true;
@@ -244,14 +238,8 @@ StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& moti
       const VectorX &qa = roadmap.node(i), &qb = roadmap.node(j);
       for (int k = 0; k < bodies; ++k) sweep[k] = roadmap.nodeBoxes(i)[k].merged(roadmap.nodeBoxes(j)[k]);
       const int nTransit = motion.steps(qa, qb, options.step, false);
-      if (!robotStates(ctx, qa, qb, nTransit, &sweep, [](int) { return false; })) continue;
-      // The carrying resolution's states, minus those that coincide with transit ones.
-      const int nCarry = motion.steps(qa, qb, options.step, true);
-      const bool carryValid =
-          nCarry == nTransit ||
-          robotStates(ctx, qa, qb, nCarry, nullptr,
-                      [&](int k) { return (static_cast<long long>(k) * nTransit) % nCarry == 0; });
-      roadmap.addEdge(i, j, carryValid, sweep);
+      if (!robotStates(ctx, qa, qb, nTransit, sweep)) continue;
+      roadmap.addEdge(i, j, StaticRoadmap::Carry::Unknown, sweep);
     }
   }
   return roadmap;
@@ -300,7 +288,7 @@ struct Hasher {
 std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& options, const JointMetric& metric,
                                std::uint64_t seed) {
   Hasher h;
-  h.text("regrasp static roadmap v2");
+  h.text("regrasp static roadmap v3");
   const RobotModel& robot = scene.robot;
   for (const Variable& v : robot.variables()) {
     h.text(v.name);

@@ -36,11 +36,9 @@ constexpr int kMidBranches = 1;            // IK branches of an intermediate nod
 constexpr int kAnchorDraws = 40;           // grasp (or placement) draws per query state (most miss a passage)
 constexpr int kAnchorsPerState = 4;        // anchors kept per query state
 constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
-// Budget of one transit / transfer query while expanding, in collision checks (about 0.15 s on
-// the development machine): counted in checks, not seconds, so that the same seed gives the
-// same graph on any machine, loaded or not (docs/reliability.md, determinism). The clock
-// budget is a safety net only.
-constexpr std::uint64_t kQueryChecks = 50000;
+// Budget of one transit / transfer query while expanding: settings.queryChecks collision checks,
+// counted in checks, not seconds, so that the same seed gives the same graph on any machine,
+// loaded or not (docs/reliability.md, determinism). The clock budget is a safety net only.
 constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
@@ -68,6 +66,7 @@ struct ManipulationPlanner::Impl {
   Stopwatch clock;
   double cgcpTime = 0, connectionTime = 0;
   std::uint64_t transitTransferPaths = 0;
+  std::uint64_t failedQueries = 0, failedQueryChecks = 0;  // where expansion time goes
   int iterations = 0, consecutiveFailures = 0;
   int samplesForLastGuard = 1, samplesSinceGuard = 0;  // for the coverage estimate
   bool roadmapReady = false, anchorsReady = false;
@@ -134,10 +133,14 @@ struct ManipulationPlanner::Impl {
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;
     const StopCondition queryStop =
-        stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= kQueryChecks; });
+        stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= static_cast<std::uint64_t>(settings.queryChecks); });
     ConnectionResult r = connection.plan(q, ctx, queryStop);
     connectionTime += sw.seconds();
-    if (!r.solved()) return std::nullopt;
+    if (!r.solved()) {
+      ++failedQueries;
+      failedQueryChecks += ctx.counters.checks - checksBefore;
+      return std::nullopt;
+    }
     return r.path;
   }
 
@@ -906,6 +909,10 @@ struct ManipulationPlanner::Impl {
     j["local_cgcp_paths"] = type1.pathsTested();
     j["transit_transfer_paths"] = transitTransferPaths;
     j["dynamic_updates"] = cs.dynamicUpdates;
+    j["static_roadmap_time_s"] = connection.roadmapInfo().seconds;
+    j["static_roadmap_checks"] = connection.roadmapInfo().checks;
+    j["failed_connection_queries"] = failedQueries;
+    j["failed_connection_checks"] = failedQueryChecks;
     j["manipulation_nodes"] = graph.nodes().size();
     j["manipulation_paths"] = graph.edges().size();
     j["components"] = graph.componentCount();

@@ -49,6 +49,11 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "share of expansions that extend a random component along a Type1 path (one grasp or placement parameter "
        "toward a random value) and test the reached configuration with Type2 links (0 = the paper's expansions only)",
        [](const PlannerSettings& s) { return s.extension; }, [](PlannerSettings& s, double v) { s.extension = v; }},
+      {"query_checks", K::Integer, 100, 1e9,
+       "collision checks a transit/transfer query may make while the graph expands (most Type2 tests fail: "
+       "this bounds what each failure costs)",
+       [](const PlannerSettings& s) { return double(s.queryChecks); },
+       [](PlannerSettings& s, double v) { s.queryChecks = int(v); }},
   };
   return table;
 }

@@ -70,3 +70,5 @@ planner:
   ik_restarts: 20
   local_sampling: 0.5
   extension: 0.5
+  # Most Type2 tests between components fail; each failure may spend this many checks.
+  query_checks: 5000

@@ -225,7 +225,7 @@ TEST_F(PlannerDoor, CacheRoundTripAndKey) {
   for (int e = 0; e < a.roadmap().edgeCount(); ++e) {
     EXPECT_EQ(a.roadmap().edge(e).a, b.roadmap().edge(e).a);
     EXPECT_EQ(a.roadmap().edge(e).b, b.roadmap().edge(e).b);
-    EXPECT_EQ(a.roadmap().edge(e).carryValid, b.roadmap().edge(e).carryValid);
+    EXPECT_EQ(a.roadmap().edge(e).carry, b.roadmap().edge(e).carry);
     for (int k = 0; k < a.roadmap().bodies(); ++k) EXPECT_TRUE(a.roadmap().edgeSweep(e)[k].isApprox(b.roadmap().edgeSweep(e)[k], 0.0));
   }
   // A different parameter or seed is a different key: the stale file is not used.

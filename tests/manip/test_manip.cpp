@@ -80,7 +80,7 @@ TEST(ManipulationPlanner, SameSeedSameResult) {
   auto s = scene("wall");
   nlohmann::json ja = toJson(*s, a), jb = toJson(*s, b);
   for (auto* j : {&ja, &jb})
-    for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s"}) (*j)["stats"].erase(t);
+    for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s", "static_roadmap_time_s"}) (*j)["stats"].erase(t);
   EXPECT_EQ(ja.dump(), jb.dump());
 }
 

@@ -17,19 +17,22 @@
 
 namespace regrasp {
 
-/// Nodes and edges valid for the robot alone (CheckScope::RobotOnly). Every edge is checked at
-/// the transit resolution and, once more, at the carrying resolution (a held object moves
-/// farther than the robot, so segmentValid visits more states); `carryValid` says whether it
-/// passed the second check too. Each node and edge also keeps, per link body, the world AABB
+/// Nodes and edges valid for the robot alone (CheckScope::RobotOnly) at the transit resolution.
+/// A held object moves farther than the robot, so a transfer visits more states of an edge:
+/// whether those are robot-valid too (`carry`) is left Unknown at build time (they were 65 % of
+/// the build's checks on the Cage) and settled by the first transfer query that checks the edge
+/// (ConnectionPlanner, setCarry). Each node and edge also keeps, per link body, the world AABB
 /// swept over its checked states: a placed object whose AABB misses all of them cannot collide
 /// with that edge, so labelling it needs no collision check (after Leven & Hutchinson's
 /// workspace-to-roadmap maps, which the paper's §4.3 cites through Han & Amato 2001).
 class StaticRoadmap {
 public:
+  /// Robot validity of an edge at the carrying resolution.
+  enum class Carry : std::uint8_t { Invalid = 0, Valid = 1, Unknown = 2 };
   struct Edge {
     int a = -1, b = -1;
-    double length = 0.0;     // JointMetric distance of its ends
-    bool carryValid = true;  // robot-valid at the carrying resolution as well
+    double length = 0.0;           // JointMetric distance of its ends
+    Carry carry = Carry::Unknown;  // robot-valid at the carrying resolution as well?
   };
 
   /// bodies: link bodies of the collision world (AABBs kept per body); 0 = no AABBs.
@@ -39,7 +42,9 @@ public:
   int addNode(const VectorX& q, const std::vector<Eigen::AlignedBox3d>& boxes = {});
   /// Adds the undirected edge a-b once; returns its index (the existing one if present).
   /// sweep: `bodies()` AABBs swept by the link bodies along it.
-  int addEdge(int a, int b, bool carryValid = true, const std::vector<Eigen::AlignedBox3d>& sweep = {});
+  int addEdge(int a, int b, Carry carry = Carry::Unknown, const std::vector<Eigen::AlignedBox3d>& sweep = {});
+  /// Records what a carrying-resolution check of edge e found.
+  void setCarry(int e, Carry carry) { edges_[e].carry = carry; }
   int findEdge(int a, int b) const;  // -1 when absent
 
   int nodeCount() const { return static_cast<int>(nodes_.size()); }
@@ -85,8 +90,8 @@ struct StaticRoadmapOptions {
 };
 
 /// Samples `nodes` uniform robot-valid configurations, then links each to its k nearest
-/// (JointMetric of `metric`) by RobotOnly checks of the states segmentValid visits, at the
-/// transit and at the carrying resolution, recording the swept AABBs. Polls `stop` (a partial
+/// (JointMetric of `metric`) by RobotOnly checks of the states segmentValid visits at the
+/// transit resolution (carrying: Unknown), recording the swept AABBs. Polls `stop` (a partial
 /// roadmap is returned when it fires).
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion,
                                  const JointMetric& metric, const StaticRoadmapOptions& options,
