@@ -119,3 +119,6 @@ planner:
   time_limit: 60
   ik_branches: 2
   ik_restarts: 20
+  # Most Type2 tests between components fail; each failure may spend this many checks
+  # (seeds 1-5: median 2.4 s against 4.2 s with the default 50000).
+  query_checks: 15000
