@@ -17,6 +17,38 @@
 
 namespace regrasp::test {
 
+// Sanitizer builds run the same code several times slower, and AddressSanitizer's allocator
+// keeps freed blocks in quarantine (256 MiB by default) and pads every block with redzones, so
+// the peak resident set there is nearer the bytes allocated than the bytes live. Time and memory
+// bounds scale with the build; they still tell a bounded load from one that grows with its input.
+#if defined(__SANITIZE_THREAD__)
+#define REGRASP_TEST_TSAN 1
+#elif defined(__SANITIZE_ADDRESS__)
+#define REGRASP_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define REGRASP_TEST_TSAN 1
+#elif __has_feature(address_sanitizer)
+#define REGRASP_TEST_ASAN 1
+#endif
+#endif
+#if defined(REGRASP_TEST_TSAN)
+constexpr double kSanitizerSlowdown = 10.0;
+#elif defined(REGRASP_TEST_ASAN)
+constexpr double kSanitizerSlowdown = 4.0;
+#else
+constexpr double kSanitizerSlowdown = 1.0;
+#endif
+
+/// A bound on the growth of the peak resident set, in MiB, for this build.
+inline double memoryBoundMiB(double mib) {
+#if defined(REGRASP_TEST_ASAN)
+  return 2.0 * mib + 256.0;
+#else
+  return mib;
+#endif
+}
+
 struct CliRun {
   int code = -1;
   std::string out, err;

@@ -3,7 +3,7 @@
 // and measures the time until solve returns. The studio's Stop button does exactly this.
 //
 // The bound is the 100 ms for an optimised build; sanitizer builds run the same code
-// several times slower, so the bound scales with them (kSlowdown). These tests are RUN_SERIAL:
+// several times slower, so the bound scales with them (kSanitizerSlowdown). These tests are RUN_SERIAL:
 // a latency measured beside other CPU-bound tests measures the scheduler.
 #include <gtest/gtest.h>
 
@@ -22,22 +22,7 @@ using namespace regrasp::test;
 
 namespace {
 
-#if defined(__SANITIZE_THREAD__)
-constexpr double kSlowdown = 10.0;
-#elif defined(__SANITIZE_ADDRESS__)
-constexpr double kSlowdown = 4.0;
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-constexpr double kSlowdown = 10.0;
-#elif __has_feature(address_sanitizer)
-constexpr double kSlowdown = 4.0;
-#else
-constexpr double kSlowdown = 1.0;
-#endif
-#else
-constexpr double kSlowdown = 1.0;
-#endif
-constexpr double kBound = 0.100 * kSlowdown;  // s from terminate() to solve() returning
+constexpr double kBound = 0.100 * kSanitizerSlowdown;  // s from terminate() to solve() returning
 
 // What the planner reported, in order, with the adjacency of each expansion.
 class Probe : public PlannerObserver {
@@ -159,52 +144,169 @@ void warmUp(ManipulationPlanner& planner, int iterations) {
   planner.setObserver(nullptr);
 }
 
-// The iterations of a run, with the time each ended (s since the first began).
-class IterationLog : public PlannerObserver {
+// The polls of the stop condition in each iteration of a run. Runs are deterministic (same seed,
+// same iterations, same polls), so poll k of iteration i names one point of the planner's work in
+// every run with that seed: the test stops there rather than at a wall-clock time.
+class PollLog : public PlannerObserver {
 public:
-  void onExpansion(const ExpansionEvent& e) override {
-    events.push_back(e);
-    ends.push_back(clock.seconds());
+  struct Iteration {
+    ExpansionEvent event;
+    double seconds = 0.0;  // from the previous iteration's end
+    int polls = 0;
+    int pollBeforeLongestGap = 0;  // 1-based; 0 when the iteration polled fewer than twice
+    double longestGap = 0.0;       // s between that poll and the next one of the same iteration
+  };
+  // The predicate to poll (it never stops by itself) and the observer to register.
+  StopCondition counting(int iterations) {
+    return StopCondition::predicate([this, iterations] {
+      const double now = clock_.seconds();
+      ++current_.polls;
+      if (current_.polls >= 2 && now - lastPoll_ > current_.longestGap) {
+        current_.longestGap = now - lastPoll_;
+        current_.pollBeforeLongestGap = current_.polls - 1;
+      }
+      lastPoll_ = now;
+      return static_cast<int>(iterations_.size()) >= iterations;
+    });
   }
-  std::vector<ExpansionEvent> events;
-  std::vector<double> ends;
-  Stopwatch clock;
+  void onExpansion(const ExpansionEvent& e) override {
+    const double now = clock_.seconds();
+    current_.event = e;
+    current_.seconds = now - lastEnd_;
+    iterations_.push_back(current_);
+    current_ = Iteration();
+    lastEnd_ = now;
+  }
+  const std::vector<Iteration>& iterations() const { return iterations_; }
+
+private:
+  std::vector<Iteration> iterations_;
+  Iteration current_;
+  Stopwatch clock_;
+  double lastPoll_ = 0.0, lastEnd_ = 0.0;
 };
 
-// Cancels iteration `target` of a run in the middle of its TEST_CONNECTIONS with `adjacency`.
-// Runs are deterministic (same seed, same iterations), so a first run on the test thread finds
-// an iteration of that kind and how long it takes; a second run, on the worker thread, is
-// terminated halfway through the same iteration.
+// Holds the worker thread inside poll `poll` of iteration `iteration` (1-based) until the test
+// thread has called terminate(): that poll said "go on", so the planner only sees the request
+// at its next poll, the full gap later. No sleep, no race with the scheduler.
+class PollGate : public PlannerObserver {
+public:
+  PollGate(int iteration, int poll) : iteration_(iteration), poll_(poll) {}
+  StopCondition condition() {
+    return StopCondition::predicate([this] {
+      std::unique_lock<std::mutex> lock(m_);
+      if (expansions_ == iteration_ - 1 && ++polls_ == poll_) {
+        held_ = true;
+        cv_.notify_all();
+        cv_.wait(lock, [&] { return released_; });
+      }
+      return false;
+    });
+  }
+  void onExpansion(const ExpansionEvent& e) override {
+    std::lock_guard<std::mutex> lock(m_);
+    ++expansions_;
+    if (held_ && !interrupted_) interrupted_ = e;
+    if (!held_ && expansions_ >= iteration_) {  // the iteration polled less than in the first run
+      missed_ = true;
+      cv_.notify_all();
+    }
+  }
+  void finished() {
+    std::lock_guard<std::mutex> lock(m_);
+    done_ = true;
+    cv_.notify_all();
+  }
+  /// Waits until the worker is held at the poll; false if solve returned or the iteration ended
+  /// first.
+  bool waitHeld(double seconds) {
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return done_ || held_ || missed_; });
+    return held_;
+  }
+  void release() {
+    std::lock_guard<std::mutex> lock(m_);
+    released_ = true;
+    cv_.notify_all();
+  }
+  int expansions() {
+    std::lock_guard<std::mutex> lock(m_);
+    return expansions_;
+  }
+  std::optional<ExpansionEvent> interrupted() {
+    std::lock_guard<std::mutex> lock(m_);
+    return interrupted_;
+  }
+
+private:
+  const int iteration_, poll_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  int expansions_ = 0, polls_ = 0;
+  bool held_ = false, released_ = false, done_ = false, missed_ = false;
+  std::optional<ExpansionEvent> interrupted_;  // the first iteration to end after the hold
+};
+
+// Cancels an iteration of a run in the middle of its TEST_CONNECTIONS with `adjacency`. A first
+// run on the test thread logs the polls of each iteration; the iteration of that kind with the
+// most polls is the target, and in it the poll followed by the longest gap before the next poll
+// (the worst moment to ask for a stop). A second run with the same seed, on the worker thread, is held in
+// that same poll, terminated, released, and timed until solve returns.
 void cancelMidIteration(const std::string& sceneName, double alpha, Adjacency adjacency) {
   auto s = scene(sceneName);
   const PlannerSettings settings = settingsOf(*s, alpha, 60);
   constexpr int kIterations = 12;
-  IterationLog log;
+  PollLog log;
   {
     ManipulationPlanner first(s, settings);
     first.setObserver(&log);
-    (void)first.buildGraph(StopCondition::predicate([&] { return log.events.size() >= kIterations; }), true);
+    (void)first.buildGraph(log.counting(kIterations), true);
     first.setObserver(nullptr);
   }
-  int target = -1;  // index into log.events of the longest iteration of that kind
-  double longest = 0.0;
-  for (std::size_t i = 1; i < log.events.size(); ++i) {
-    const double d = log.ends[i] - log.ends[i - 1];
-    if (log.events[i].adjacency == adjacency && log.events[i].outcome != ExpansionEvent::Outcome::NoSample && d > longest) {
-      longest = d;
+  const auto& its = log.iterations();
+  int target = -1;  // index into its: the iteration of that kind with the most polls (the first of equals)
+  for (std::size_t i = 1; i < its.size(); ++i)
+    if (its[i].event.adjacency == adjacency && its[i].event.outcome != ExpansionEvent::Outcome::NoSample &&
+        its[i].pollBeforeLongestGap > 0 && (target < 0 || its[i].polls > its[target].polls))
       target = static_cast<int>(i);
-    }
-  }
   ASSERT_GE(target, 1) << "no " << (adjacency == Adjacency::Type1 ? "Type1" : "Type2") << " iteration tested connections in "
-                       << log.events.size() << " iterations";
+                       << its.size() << " iterations";
+  const PollLog::Iteration& aim = its[target];
+  ASSERT_EQ(aim.event.iteration, target + 1);
+  std::cout << "  [cancel] target: iteration " << aim.event.iteration << " (" << aim.seconds * 1e3 << " ms, " << aim.polls
+            << " polls), held at poll " << aim.pollBeforeLongestGap << " (next poll " << aim.longestGap * 1e3
+            << " ms later in the first run)\n";
+
   ManipulationPlanner second(s, settings);
-  const Cancellation c = cancelDuring(second, "", target, 0.5 * longest);
-  ASSERT_TRUE(c.reached) << c.result.status;
-  EXPECT_EQ(c.result.status, "aborted") << c.result.reason;
-  EXPECT_LT(c.latency, kBound) << "iteration " << target + 1 << " of " << longest * 1e3 << " ms";
-  ASSERT_TRUE(c.interrupted) << "terminate() fell between iterations";
-  EXPECT_EQ(c.interrupted->iteration, target + 1);  // the same iteration as in the first run
-  EXPECT_EQ(c.interrupted->adjacency, adjacency);
+  PollGate gate(aim.event.iteration, aim.pollBeforeLongestGap);
+  second.setObserver(&gate);
+  const StopCondition stop = gate.condition();
+  PlanResult result;
+  std::thread worker([&] {
+    result = second.solve(stop);
+    gate.finished();
+  });
+  const bool held = gate.waitHeld(120.0);
+  const Stopwatch clock;
+  stop.terminate();
+  gate.release();
+  worker.join();
+  const double latency = clock.seconds();
+  second.setObserver(nullptr);
+  std::cout << "  [cancel] returned in " << latency * 1e3 << " ms, status " << result.status << "\n";
+
+  ASSERT_TRUE(held) << "solve returned before iteration " << aim.event.iteration << " reached poll "
+                    << aim.pollBeforeLongestGap << " (" << gate.expansions() << " iterations): " << result.status;
+  EXPECT_EQ(result.status, "aborted") << result.reason;
+  EXPECT_LT(latency, kBound) << "iteration " << aim.event.iteration << ", poll " << aim.pollBeforeLongestGap << " of "
+                             << aim.polls;
+  const std::optional<ExpansionEvent> cut = gate.interrupted();
+  ASSERT_TRUE(cut) << "no iteration ended after terminate()";
+  // The iteration held is the first run's (the same polls led to it) and the planner began no
+  // other after the stop.
+  EXPECT_EQ(cut->iteration, aim.event.iteration);
+  EXPECT_EQ(cut->adjacency, adjacency);
+  EXPECT_EQ(gate.expansions(), aim.event.iteration);
 }
 
 }  // namespace
