@@ -21,7 +21,11 @@ struct Plan {
 Plan plan(const std::string& scene) {
   const std::string out = testDir() + "/result.json";
   Plan p;
-  p.cli = runRegrasp({"plan", dataPath("reliability/" + scene), "--quiet", "--out", out});
+  std::vector<std::string> args{"plan", dataPath("reliability/" + scene), "--quiet", "--out", out};
+  // The scenes' 30 s limit is far above the planner's time on them in an optimised build; a
+  // sanitizer build gets a proportionate one, so that "ended on its own" is tested there too.
+  if (kSanitizerSlowdown > 1.0) args.insert(args.end(), {"--time-limit", std::to_string(30.0 * kSanitizerSlowdown)});
+  p.cli = runRegrasp(args);
   if (exists(out)) p.result = nlohmann::json::parse(readFile(out));
   return p;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,12 @@ nlohmann::json run(const std::string& name, std::uint64_t seed) {
   planner.setObserver(&count);
   const PlanResult r = planner.solve(StopCondition::predicate([&] { return count.n >= kIterations; }));
   nlohmann::json j = toJson(*scene, r);
-  for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s"}) j["stats"].erase(t);
+  // Timing fields are the stats named *_time_s (total, CG∩CP, connection, static roadmap, ...).
+  nlohmann::json& stats = j["stats"];
+  for (auto it = stats.begin(); it != stats.end();) {
+    const std::string& key = it.key();
+    it = key.size() > 7 && key.compare(key.size() - 7, 7, "_time_s") == 0 ? stats.erase(it) : std::next(it);
+  }
   return j;
 }
 

@@ -47,7 +47,7 @@ TEST(Fixes, HugeUrdfIsRefusedBeforeReading) {
   const double before = peakRssMiB();
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, dir + "/huge.urdf", "URDF file is 1024 MiB, above the 64 MiB limit")) << r.err;
-  EXPECT_LT(peakRssMiB() - before, 64.0);
+  EXPECT_LT(peakRssMiB() - before, memoryBoundMiB(64.0));
 }
 
 // Fix 1 (same fix): /proc/self/pagemap stats as an empty regular file, then reads on for
@@ -60,7 +60,7 @@ TEST(Fixes, EndlessUrdfIsCutAtTheLimit) {
   const double before = peakRssMiB();
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "URDF file is above the 64 MiB limit")) << r.err;
-  EXPECT_LT(peakRssMiB() - before, 256.0);
+  EXPECT_LT(peakRssMiB() - before, memoryBoundMiB(256.0));
 }
 
 // Fix 2: a 1 GiB SRDF was read whole by tinyxml2 (15 s, 1 GB resident).
@@ -72,7 +72,7 @@ TEST(Fixes, HugeSrdfIsRefusedBeforeReading) {
   const double before = peakRssMiB();
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, dir + "/huge.srdf", "SRDF file is 1024 MiB, above the 64 MiB limit")) << r.err;
-  EXPECT_LT(peakRssMiB() - before, 64.0);
+  EXPECT_LT(peakRssMiB() - before, memoryBoundMiB(64.0));
 }
 
 // Fix 3: a scene file that fails to read (/proc/self/pagemap: an empty regular file to stat(),
@@ -89,7 +89,7 @@ TEST(Fixes, UnreadableSceneFileIsALoadError) {
   }
   const CliRun r = runRegrasp({"info", "/proc/self/pagemap"});
   EXPECT_TRUE(isLoadErrorLine(r, "/proc/self/pagemap", "scene file larger than 16 MiB")) << r.err;
-  EXPECT_LT(peakRssMiB() - before, 64.0);
+  EXPECT_LT(peakRssMiB() - before, memoryBoundMiB(64.0));
 }
 
 // Fix 4: a number beyond double range (1e999, valid JSON syntax) escaped readPlanResult as
@@ -217,7 +217,7 @@ TEST(Fixes, AliasedShapeListsAreBounded) {
   const double before = peakRssMiB();
   const CliRun r = runRegrasp({"info", scene});
   EXPECT_TRUE(isLoadErrorLine(r, scene + ":", "the scene has more than 100000 shapes")) << r.err;
-  EXPECT_LT(peakRssMiB() - before, 200.0);
+  EXPECT_LT(peakRssMiB() - before, memoryBoundMiB(200.0));
 }
 
 namespace {
