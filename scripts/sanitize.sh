@@ -20,9 +20,20 @@ case "$mode" in
     dir=build-asan
     sanitize=address,undefined
     targets=(test_foundation test_cgcp test_connect test_manip test_reliability test_cancellation)
-    # Determinism compares two runs of the same build: the Release job covers it; here it would
-    # only repeat the same planner work four times slower.
-    tests=(-E 'Determinism')
+    # Left out, each for a reason:
+    # - Determinism (and DeterminismGuard) compare runs of the same build: the Release job
+    #   covers them; here they would only repeat the same planner work several times slower.
+    # - ManipulationPlanner.SameSeedSameResult solves the Wall twice under the CLI-like 120 s
+    #   limit, and smoothing gets a wall-clock share of what is left (planner.cpp, "smoothing"):
+    #   10x slower, the two runs' smoothing is cut at different shortcuts (measured: the last
+    #   transit differs). The Release job runs it, as Determinism checks the same property
+    #   with an iteration bound.
+    # - ValidatorRejects.* each solve the Wall again in a fresh process (ctest runs one test per
+    #   process): 100-125 s apiece here, and the 120 s limit was missed; the validator code
+    #   itself runs in ManipulationPlanner.SolvesTheWallSceneWithAValidPath.
+    # - test_scenes is not built here (the bundled scenes and the bench CLI: planner runs the
+    #   manip tests already cover); ctest lists it as test_scenes_NOT_BUILT.
+    tests=(-E '(Determinism|^ManipulationPlanner\.SameSeedSameResult$|ValidatorRejects\.|test_scenes_NOT_BUILT$)')
     ;;
   thread)
     dir=build-tsan
@@ -30,9 +41,10 @@ case "$mode" in
     targets=(test_foundation test_cancellation)
     # StopCondition: the atomic flag shared by copies. Cancellation: solve() on a worker thread,
     # terminate() from the test thread, in the roadmap build, the anchors' connection queries,
-    # before the start and in smoothing. (The per-iteration cases repeat the same thread
-    # interplay at 15x the cost under TSan; the Release and ASan jobs run them.)
-    tests=(-R '^(StopCondition\.|Cancellation\.(DuringTheStaticRoadmapBuild|DuringTheQueryAnchors|TerminateBeforeSolveReturnsAtOnce)|Wall/AfterTheGraph\.CancelsWithinTheBound/smoothing)')
+    # mid-iteration (the worker held inside a poll until terminate(): 30-45 s each here), before
+    # the start and in smoothing. (Transform and validation repeat the smoothing case's thread
+    # interplay; the Release and ASan jobs run them.)
+    tests=(-R '^(StopCondition\.|Cancellation\.|Wall/AfterTheGraph\.CancelsWithinTheBound/smoothing)')
     ;;
   *) echo "sanitize.sh: unknown mode '$mode' (address or thread)" >&2; exit 2 ;;
 esac
