@@ -243,3 +243,24 @@ TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
   EXPECT_GE(r.path.regrasps(), 3);
   EXPECT_GE(inCage, 3) << "the bar was released inside the cage only " << inCage << " times";
 }
+
+TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
+  // Without Type1 (CG∩CP) expansions every component is joined by transit/transfer tests
+  // alone: the paper's Figure 10 says it still works, at a higher cost.
+  auto s = scene("cage");
+  auto solve = [&](double alpha) {
+    PlannerSettings p = s->planner;
+    p.seed = 1;
+    p.alpha = alpha;
+    p.timeLimit = 300;
+    ManipulationPlanner planner(s, p);
+    return planner.solve(StopCondition());
+  };
+  const PlanResult zero = solve(0.0), ninety = solve(0.9);
+  ASSERT_TRUE(zero.solved) << zero.status << ": " << zero.reason;
+  ASSERT_TRUE(ninety.solved) << ninety.status << ": " << ninety.reason;
+  EXPECT_TRUE(PathValidator(s).validate(zero).valid);
+  EXPECT_GE(zero.path.regrasps(), 3);
+  // Iterations count expansions, which the check budgets make machine-independent.
+  EXPECT_GT(zero.stats["iterations"].get<int>(), ninety.stats["iterations"].get<int>());
+}
