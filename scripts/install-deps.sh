@@ -13,6 +13,8 @@ packages=(
   libompl-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
   dart-doc
+  # scripts/fuzz.sh: clang, and libFuzzer with clang's sanitizer runtimes (Debian 12 ships
+  # libclang_rt.fuzzer-x86_64.a in libclang-rt-14-dev; libfuzzer-14-dev is not needed)
   clang libclang-rt-14-dev
 )
 
