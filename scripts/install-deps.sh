@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libyaml-cpp-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev nlohmann-json3-dev
+  libqhull-dev
   qtbase5-dev libqt5charts5-dev libqt5svg5-dev libqt5opengl5-dev
   libopenscenegraph-dev openscenegraph
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -109,6 +109,8 @@ const CommandEntry kCommands[] = {
      "bench-connect SCENE [--queries N] [--seed S] [--budget SEC] [--out FILE.json] [--cache FILE|auto] [--no-ompl] [--per-query]  transit/transfer planners side by side"},
     {"bench", cmdBench,
      "bench SCENE... [--seeds N] [--first-seed S] [--alpha A,B,...] [--time-limit T] [--out DIR] [--shard K/N] [--list] [--quiet]  Table-1 statistics per (scene, alpha, seed): CSV, JSON lines, OMPL log"},
+    {"disable-pairs", cmdDisablePairs,
+     "disable-pairs SCENE [--samples N] [--seed S] [--out FILE.srdf]  self-collision pairs that never (or always) collide, as an SRDF"},
 };
 
 void printUsage(std::ostream& os) {

@@ -44,6 +44,7 @@ int cmdValidate(const std::vector<std::string>& argv, std::ostream& out, std::os
 int cmdExplore(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 int cmdBench(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
+int cmdDisablePairs(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 
 /// Entry point: dispatches argv[1]; never throws (bad input becomes exit 2 with one
 /// `error: ...` line on err).

@@ -2,13 +2,22 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
 #include <algorithm>
+#include <array>
 #include <set>
+#include <stdexcept>
+
+#include "regrasp/error.h"
 
 namespace regrasp {
 
@@ -40,6 +49,104 @@ std::shared_ptr<fcl::CollisionGeometry<double>> makeGeometry(const Shape& s) {
   return nullptr;
 }
 
+// The convex hull of a point set (qhull; QJ joggles flat or degenerate input into a thin hull
+// instead of failing). Null when there are too few points.
+std::shared_ptr<fcl::CollisionGeometry<double>> convexHull(const std::vector<Vec3>& input) {
+  if (input.size() < 4) return nullptr;
+  std::vector<coordT> points;
+  points.reserve(3 * input.size());
+  for (const auto& v : input)
+    for (int a = 0; a < 3; ++a) points.push_back(static_cast<coordT>(v[a]));
+  qhT qhData;
+  qhT* qh = &qhData;
+  qh_zero(qh, nullptr);
+  char options[] = "qhull QJ";
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(input.size()), points.data(), False, options, nullptr, nullptr);
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
+  auto faces = std::make_shared<std::vector<int>>();
+  int faceCount = 0;
+  if (code == 0) {
+    std::vector<int> remap(input.size(), -1);
+    Vec3 centre = Vec3::Zero();
+    vertexT* vertex;
+    FORALLvertices {
+      const int id = qh_pointid(qh, vertex->point);
+      remap[static_cast<std::size_t>(id)] = static_cast<int>(vertices->size());
+      vertices->push_back(input[static_cast<std::size_t>(id)]);
+      centre += vertices->back();
+    }
+    centre /= static_cast<double>(std::max<std::size_t>(1, vertices->size()));
+    facetT* facet;
+    FORALLfacets {
+      int ids[3], n = 0;
+      vertexT** vertexp;
+      FOREACHvertex_(facet->vertices) if (n < 3) ids[n++] = remap[static_cast<std::size_t>(qh_pointid(qh, vertex->point))];
+      if (n != 3) continue;
+      const fcl::Vector3d& a = (*vertices)[ids[0]];
+      const fcl::Vector3d normal = ((*vertices)[ids[1]] - a).cross((*vertices)[ids[2]] - a);
+      if (normal.dot(a - centre) < 0) std::swap(ids[1], ids[2]);  // faces face outwards
+      faces->insert(faces->end(), {3, ids[0], ids[1], ids[2]});
+      ++faceCount;
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (code != 0 || faceCount < 4) return nullptr;
+  return std::make_shared<fcl::Convexd>(vertices, faceCount, faces);
+}
+
+// Convex pieces of a mesh for robot.convex_hulls: its surface clipped to each cell of a grid over
+// its bounds, one hull per non-empty cell. Every triangle lies in the union of the pieces, so no
+// contact is missed; GJK on a hull costs microseconds where a mesh BVH traversal costs tens.
+std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometry<double>>, Eigen::AlignedBox3d>> convexPieces(
+    const Mesh& mesh, const std::array<int, 3>& grid) {
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  const Vec3 cell = box.sizes().cwiseQuotient(Vec3(grid[0], grid[1], grid[2]));
+  std::vector<std::vector<Vec3>> cells(static_cast<std::size_t>(grid[0] * grid[1] * grid[2]));
+  for (const auto& t : mesh.triangles) {
+    const std::vector<Vec3> triangle{mesh.vertices[static_cast<std::size_t>(t[0])].cast<double>(),
+                                     mesh.vertices[static_cast<std::size_t>(t[1])].cast<double>(),
+                                     mesh.vertices[static_cast<std::size_t>(t[2])].cast<double>()};
+    for (int i = 0; i < grid[0]; ++i)
+      for (int j = 0; j < grid[1]; ++j)
+        for (int k = 0; k < grid[2]; ++k) {
+          const Vec3 lo = box.min() + cell.cwiseProduct(Vec3(i, j, k));
+          const Vec3 hi = lo + cell;
+          // Sutherland-Hodgman against the six faces of the cell (outer cells unbounded outwards,
+          // so rounding never drops a sliver of the mesh).
+          std::vector<Vec3> poly = triangle;
+          for (int a = 0; a < 3 && !poly.empty(); ++a)
+            for (int side = 0; side < 2 && !poly.empty(); ++side) {
+              const int index = a == 0 ? i : a == 1 ? j : k;
+              if ((side == 0 && index == 0) || (side == 1 && index == grid[static_cast<std::size_t>(a)] - 1)) continue;
+              const double bound = side == 0 ? lo[a] : hi[a];
+              auto inside = [&](const Vec3& p) { return side == 0 ? p[a] >= bound : p[a] <= bound; };
+              std::vector<Vec3> clipped;
+              for (std::size_t v = 0; v < poly.size(); ++v) {
+                const Vec3& p = poly[v];
+                const Vec3& q = poly[(v + 1) % poly.size()];
+                if (inside(p)) clipped.push_back(p);
+                if (inside(p) != inside(q)) clipped.push_back(p + (q - p) * ((bound - p[a]) / (q[a] - p[a])));
+              }
+              poly.swap(clipped);
+            }
+          auto& points = cells[static_cast<std::size_t>((i * grid[1] + j) * grid[2] + k)];
+          points.insert(points.end(), poly.begin(), poly.end());
+        }
+  }
+  std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometry<double>>, Eigen::AlignedBox3d>> pieces;
+  for (const auto& points : cells) {
+    if (points.empty()) continue;
+    auto hull = convexHull(points);
+    if (!hull) throw LoadError(mesh.path, 0, "robot.convex_hulls: a grid cell holds a degenerate piece; use fewer cells");
+    Eigen::AlignedBox3d bounds;
+    for (const auto& p : points) bounds.extend(p);
+    pieces.emplace_back(hull, bounds);
+  }
+  return pieces;
+}
+
 // Cost rank of a pair for ordering: primitives are cheap, mesh-mesh is the most expensive.
 int cost(const Shape& s) { return s.type == Shape::Type::Mesh ? 2 : 1; }
 
@@ -58,13 +165,29 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   linkHasBodies.assign(m.links().size(), false);
   std::vector<const Shape*> linkShapes;
   for (std::size_t li = 0; li < m.links().size(); ++li) {
-    for (const auto& g : m.links()[li].collision) {
+    const auto spec = std::find_if(s.convexHulls.begin(), s.convexHulls.end(),
+                                   [&](const ConvexHullSpec& c) { return c.link == static_cast<int>(li); });
+    auto add = [&](const Geometry& g, bool urdf) {
+      if (urdf && g.shape.type == Shape::Type::Mesh && spec != s.convexHulls.end()) {
+        for (const auto& [hull, bounds] : convexPieces(*g.shape.mesh, spec->grid)) {
+          linkBodies.push_back({hull, g.origin, bounds, static_cast<int>(li)});
+          linkShapes.push_back(&g.shape);
+          gripperBody.push_back(std::find(s.gripperLinks.begin(), s.gripperLinks.end(), static_cast<int>(li)) !=
+                                s.gripperLinks.end());
+        }
+        linkHasBodies[li] = true;
+        return;
+      }
       linkBodies.push_back({makeGeometry(g.shape), g.origin, g.shape.localBounds(), static_cast<int>(li)});
       linkShapes.push_back(&g.shape);
       gripperBody.push_back(std::find(s.gripperLinks.begin(), s.gripperLinks.end(), static_cast<int>(li)) !=
                             s.gripperLinks.end());
       linkHasBodies[li] = true;
-    }
+    };
+    for (const auto& g : m.links()[li].collision) add(g, true);
+    // Shapes the scene adds (a gripper the URDF lacks) are part of their link in every pair list.
+    for (const auto& lg : s.linkGeometries)
+      if (lg.link == static_cast<int>(li)) add(lg.geometry, false);
   }
   for (std::size_t oi = 0; oi < s.obstacles.size(); ++oi) {
     for (const auto& g : s.obstacles[oi].geometries) {
@@ -197,6 +320,23 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     }
   }
   return true;
+}
+
+std::vector<std::pair<int, int>> CollisionContext::collidingLinkPairs(const VectorX& q,
+                                                                      const std::vector<std::pair<int, int>>& pairs) {
+  updateRobot(q);
+  std::vector<std::pair<int, int>> hits;
+  for (const auto& [la, lb] : pairs) {
+    bool hit = false;
+    for (std::size_t i = 0; i < world_.linkBodies.size() && !hit; ++i) {
+      if (world_.linkBodies[i].owner != la) continue;
+      for (std::size_t j = 0; j < world_.linkBodies.size() && !hit; ++j)
+        hit = world_.linkBodies[j].owner == lb && linkWorldBounds_[i].intersects(linkWorldBounds_[j]) &&
+              collide(kLink, static_cast<int>(i), kLink, static_cast<int>(j));
+    }
+    if (hit) hits.emplace_back(la, lb);
+  }
+  return hits;
 }
 
 bool CollisionContext::valid(const VectorX& q, const ObjectState& object) {

@@ -447,7 +447,7 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
   // Robot.
   const YAML::Node rn = r.required(root, "", "robot");
   r.checkKeys(rn, "robot", {"urdf", "srdf", "base", "planar_base", "end_effector", "tool", "gripper_links",
-                            "passive_joints", "disable_collisions", "joint_limits"});
+                            "passive_joints", "disable_collisions", "joint_limits", "link_shapes", "convex_hulls"});
   const std::string urdfKey = r.string(r.required(rn, "robot", "urdf"), "robot.urdf");
   RobotLoadOptions ro;
   ro.resolver = resolver;
@@ -551,6 +551,47 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
       o.pose = r.pose(on[i]["pose"], k + ".pose");
       o.geometries = readShapes(r, on[i], k, resolver, {}, budget);
       s.obstacles.push_back(std::move(o));
+    }
+  }
+
+  // Convex hulls trade exactness (never a missed contact, some false ones) for speed: `true` for
+  // every link, a list of links, or link: [nx, ny, nz] to cut a concave link into grid cells.
+  if (rn["convex_hulls"]) {
+    const YAML::Node ch = rn["convex_hulls"];
+    const std::string key = "robot.convex_hulls";
+    auto link = [&](const YAML::Node& at, const std::string& l) {
+      const int li = s.robot.linkIndex(l);
+      if (li < 0) r.fail(at, key, "unknown link '" + l + "' in " + urdfPath);
+      return li;
+    };
+    if (ch.IsSequence()) {
+      for (std::size_t i = 0; i < ch.size(); ++i) s.convexHulls.push_back({link(ch[i], r.string(ch[i], key + "[" + std::to_string(i) + "]"))});
+    } else if (ch.IsMap()) {
+      for (const auto& kv : ch) {
+        const std::string name = r.keyName(kv.first, key);
+        ConvexHullSpec spec{link(kv.first, name)};
+        const VectorX g = r.vector(kv.second, key + "." + name, 3);
+        for (int a = 0; a < 3; ++a) {
+          if (g[a] != std::floor(g[a]) || g[a] < 1 || g[a] > 16) r.fail(kv.second, key + "." + name, "grid cells per axis: integers 1 to 16");
+          spec.grid[static_cast<std::size_t>(a)] = static_cast<int>(g[a]);
+        }
+        s.convexHulls.push_back(spec);
+      }
+    } else if (r.boolean(ch, key)) {
+      for (std::size_t li = 0; li < s.robot.links().size(); ++li) s.convexHulls.push_back({static_cast<int>(li)});
+    }
+  }
+  // Shapes fixed to robot links: a gripper the URDF lacks, a tool, a camera.
+  if (rn["link_shapes"]) {
+    const YAML::Node ls = rn["link_shapes"];
+    if (!ls.IsSequence()) r.fail(ls, "robot.link_shapes", "expected a list of {link, shape | shapes}");
+    for (std::size_t i = 0; i < ls.size(); ++i) {
+      const std::string k = "robot.link_shapes[" + std::to_string(i) + "]";
+      r.checkKeys(ls[i], k, {"link", "shape", "shapes"});
+      const std::string link = r.string(r.required(ls[i], k, "link"), k + ".link");
+      const int li = s.robot.linkIndex(link);
+      if (li < 0) r.fail(ls[i]["link"], k + ".link", "unknown link '" + link + "' in " + urdfPath);
+      for (auto& g : readShapes(r, ls[i], k, resolver, {}, budget)) s.linkGeometries.push_back({li, std::move(g)});
     }
   }
 

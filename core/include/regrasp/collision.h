@@ -77,6 +77,11 @@ public:
   /// Only the pairs involving the object (object/robot, object/obstacles). One check.
   bool objectValid(const VectorX& q, const ObjectState& object);
 
+  /// The link pairs among `pairs` whose geometries (scene link shapes included) touch at q,
+  /// whatever the pair lists say: how `regrasp disable-pairs` tells which pairs can collide.
+  /// Not counted as a check.
+  std::vector<std::pair<int, int>> collidingLinkPairs(const VectorX& q, const std::vector<std::pair<int, int>>& pairs);
+
   /// Human-readable name of the last colliding pair ("link forearm vs obstacle wall").
   const std::string& lastCollision() const { return lastCollision_; }
   /// Kinematics of the last checked configuration.

@@ -1,5 +1,6 @@
 #pragma once
 // The immutable planning problem: robot, obstacles, movable object, domains, start and goal.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,21 @@ struct Obstacle {
   std::string name;
   Pose pose = Pose::Identity();
   std::vector<Geometry> geometries;
+};
+
+/// A shape the scene fixes to a robot link, e.g. the gripper a URDF lacks (`robot.link_shapes`):
+/// part of that link in every collision pair (the studio does not draw them yet).
+struct LinkGeometry {
+  int link = -1;  // link index
+  Geometry geometry;  // origin in the link frame
+};
+
+/// A link whose URDF collision meshes are checked as convex pieces (`robot.convex_hulls`): the
+/// mesh surface cut by a grid of cells over its bounds, one convex hull per cell (1 x 1 x 1: the
+/// hull of the whole mesh). Conservative: no contact is missed, a few near misses are contacts.
+struct ConvexHullSpec {
+  int link = -1;
+  std::array<int, 3> grid{1, 1, 1};
 };
 
 /// The one movable rigid object.
@@ -66,6 +82,8 @@ public:
   std::vector<int> passiveVariables;// solved by IK in closed chains (last 6 arm joints)
   std::vector<int> activeVariables; // the rest
   std::vector<std::pair<int, int>> disabledPairs;  // link pairs never checked
+  std::vector<LinkGeometry> linkGeometries;        // scene shapes fixed to robot links
+  std::vector<ConvexHullSpec> convexHulls;  // robot.convex_hulls
   std::vector<Obstacle> obstacles;
   MovableObject object;
   std::vector<GraspDomain> grasps;
