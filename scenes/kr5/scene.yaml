@@ -1,8 +1,8 @@
 # A real arm: the KUKA KR5 sixx R650 of DART's data set (URDF and STL meshes from Debian's
 # dart-doc package, installed by scripts/install-deps.sh) picks a flat bar from the floor and
 # stands it on its edge elsewhere. No grasp works at both ends, so the bar is re-grasped on a
-# pedestal between them. The URDF has no gripper: the tool frame sits 12 cm
-# beyond the flange, where the fingers would hold the part, and the fingers are omitted.
+# pedestal between them. The URDF has no gripper: the scene adds one to the flange (link_shapes)
+# and its tool frame sits 12 cm beyond the flange, between the fingers.
 name: KR5
 robot:
   urdf: "/usr/share/doc/dart/data/urdf/KR5/KR5 sixx R650.urdf"
@@ -13,6 +13,20 @@ robot:
   # The wrist_roll axis is the flange's x: the tool's z (its approach axis) points along it.
   tool: {xyz: [0.12, 0, 0], rpy: [0, pi/2, 0]}
   gripper_links: [palm]
+  # The gripper the URDF lacks, fixed to the flange: a housing and two fingers 5.5 cm apart (across
+  # the jaw axis, the tool's y), their tips 5 mm beyond the tool point.
+  link_shapes:
+    - link: palm
+      shapes:
+        - {type: box, size: [0.047, 0.09, 0.04], pose: {xyz: [0.0515, 0, 0]}, color: [0.25, 0.25, 0.28]}
+        - {type: box, size: [0.05, 0.01, 0.02], pose: {xyz: [0.10, 0.0325, 0]}, color: [0.25, 0.25, 0.28]}
+        - {type: box, size: [0.05, 0.01, 0.02], pose: {xyz: [0.10, -0.0325, 0]}, color: [0.25, 0.25, 0.28]}
+  # Links checked as convex pieces (6x faster than the meshes, conservative). The forearm's fork
+  # around the wrist is cut into 2 x 3 x 1 cells: its single hull would cover the flange.
+  convex_hulls: {base_link: [1, 1, 1], shoulder: [1, 1, 1], bicep: [1, 1, 1], elbow: [1, 1, 1], forearm: [2, 3, 1],
+                 wrist: [1, 1, 1], palm: [1, 1, 1]}
+  # Self pairs that never collide, found by sampling (how: README.md).
+  srdf: kr5.srdf
 
 obstacles:
   - name: floor
