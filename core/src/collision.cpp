@@ -136,8 +136,12 @@ std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometry<double>>, Eigen::Al
         }
   }
   std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometry<double>>, Eigen::AlignedBox3d>> pieces;
-  for (const auto& points : cells) {
+  for (auto& points : cells) {
     if (points.empty()) continue;
+    if (points.size() == 3) {  // one clipped triangle: qhull needs a fourth point off its plane
+      const Vec3 normal = (points[1] - points[0]).cross(points[2] - points[0]);
+      points.push_back((points[0] + points[1] + points[2]) / 3.0 + 1e-7 * normal.normalized());
+    }
     auto hull = convexHull(points);
     if (!hull) throw LoadError(mesh.path, 0, "robot.convex_hulls: a grid cell holds a degenerate piece; use fewer cells");
     Eigen::AlignedBox3d bounds;
