@@ -340,10 +340,10 @@ void printSummary(std::ostream& out, const std::vector<RunRecord>& records, cons
   for (const auto& [key, rows] : groups) {
     const int solved = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const RunRecord* r) { return r->solved; }));
     const int valid = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const RunRecord* r) { return r->hasPath && r->valid; }));
+    std::ostringstream rate;
+    rate << std::fixed << std::setprecision(0) << 100.0 * solved / static_cast<double>(rows.size());
     out << "  " << scenes[key.first].name << "  alpha " << key.second << ": " << solved << "/" << rows.size() << " solved ("
-        << std::fixed << std::setprecision(0) << 100.0 * solved / static_cast<double>(rows.size()) << " %), " << valid
-        << " paths valid\n";
-    out.unsetf(std::ios::floatfield);
+        << rate.str() << " %), " << valid << " paths valid\n";
     std::map<std::string, int> failures;
     for (const RunRecord* r : rows)
       if (!r->solved) ++failures[r->status];
