@@ -29,6 +29,9 @@ shot "$root/scenes/cage/scene.yaml" --run-steps 60 --select-event "${event:-0}" 
 shot "$root/scenes/wall/scene.yaml" --solve --play-at 0.5 --screenshot-window "$out/studio-wall-playback.png"
 shot "$root/scenes/wall/scene.yaml" --solve --play-at 0.45 --hide-docks --size 1400x900 --zoom 1.3 \
      --screenshot "$out/wall-playback-view.png"
+# A real arm (KR5, needs dart-doc): its solution at 20 %, the scene's gripper on the flange.
+shot "$root/scenes/kr5/scene.yaml" --solve --play-at 0.2 --hide-docks --size 1200x900 --zoom 1.0 \
+     --screenshot "$out/kr5-playback-view.png"
 # The Cage's own solution, when the planner finds one within its time limit.
 if shot "$root/scenes/cage/scene.yaml" --param time_limit=600 --solve --play-at 0.5 \
      --screenshot-window "$out/studio-cage-playback.png"; then

@@ -120,6 +120,9 @@ void SceneView::rebuild() {
     const Rgba role = gripper.count(static_cast<int>(i)) ? pal.gripper : pal.robot;
     osg::ref_ptr<osg::Group> group = new osg::Group;
     for (const auto& g : shapes) group->addChild(shapeNode(g, colorFor(g, role, options_.roleColors)));
+    // Shapes the scene fixes to the link (robot.link_shapes, e.g. a gripper the URDF lacks).
+    for (const auto& lg : s.linkGeometries)
+      if (lg.link == static_cast<int>(i)) group->addChild(shapeNode(lg.geometry, colorFor(lg.geometry, role, options_.roleColors)));
     linkShapes.push_back(group->getNumChildren() ? group : nullptr);
   }
   robot_ = std::make_unique<RobotNode>(s, linkShapes);
