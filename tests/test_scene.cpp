@@ -11,14 +11,6 @@ using namespace regrasp::test;
 
 namespace {
 
-// The Cage scene text with its relative paths made absolute, so variants can live in /tmp.
-std::string cageText() {
-  std::string s = readFile(sourcePath("scenes/cage/scene.yaml"));
-  const std::string rel = "../../resources/";
-  s.replace(s.find(rel), rel.size(), sourcePath("resources/"));
-  return s;
-}
-
 std::string replaced(std::string s, const std::string& from, const std::string& to) {
   auto pos = s.find(from);
   EXPECT_NE(pos, std::string::npos) << from;

@@ -53,4 +53,13 @@ inline std::string readFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+/// The Cage scene text with its relative paths made absolute, so variants can live in a
+/// temporary directory.
+inline std::string cageText() {
+  std::string s = readFile(sourcePath("scenes/cage/scene.yaml"));
+  const std::string rel = "../../resources/";
+  s.replace(s.find(rel), rel.size(), sourcePath("resources/"));
+  return s;
+}
+
 }  // namespace regrasp::test

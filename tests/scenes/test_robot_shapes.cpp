@@ -15,14 +15,6 @@ using namespace regrasp::test;
 
 namespace {
 
-// The Cage scene with absolute paths, so variants can live in the temporary directory.
-std::string cageText() {
-  std::string s = readFile(sourcePath("scenes/cage/scene.yaml"));
-  const std::string rel = "../../resources/";
-  s.replace(s.find(rel), rel.size(), sourcePath("resources/"));
-  return s;
-}
-
 std::string withRobotKey(std::string s, const std::string& lines) {
   const std::string at = "  gripper_links: [left_finger, right_finger]\n";
   s.replace(s.find(at), at.size(), at + lines);
