@@ -186,6 +186,65 @@ TEST_F(Type1OnArm, ConfigurationsOfDifferentPairsAreRejected) {
   EXPECT_EQ(type1.trace(a, b, states), Type1Outcome::WrongPair);
 }
 
+// Regression (issue 3, MobM): the planar base was interpolated in a straight line in the
+// world, so between two closures of one (i, j) the shoulder cut across (or left) the annulus
+// from which the arm reaches the moving tool target and the IK continuation failed. The base
+// now follows the target: the shoulder's distance from it stays between its two end values.
+TEST(Type1OnMobileBase, TheShoulderKeepsItsDistanceFromTheMovingTarget) {
+  const auto scene = loadCgcpTestScene(cgcpTestScenes()[1]);
+  const CollisionWorld world(scene);
+  CollisionContext ctx(world);
+  ClosedChainSampler sampler(world, scene->planner);
+  Type1LocalPlanner type1(world, scene->planner);
+  KinematicsData kin(scene->robot);
+  const RobotModel& model = scene->robot;
+  const auto shoulderRho = [&](const CgcpConfig& c) {
+    forwardKinematics(model, scene->robotBase, c.q, kin);
+    const PassiveReach& reach = sampler.reach();
+    return PassiveReach::cylindrical(reach.axis(model, kin), cgcpToolTarget(*scene, c).translation()).x();
+  };
+  const auto atBound = [&](const VectorX& q) {
+    for (int v : scene->activeVariables) {
+      const Variable& var = model.variables()[static_cast<std::size_t>(v)];
+      if (!var.continuous && (q[v] <= var.lower + 1e-12 || q[v] >= var.upper - 1e-12)) return true;
+    }
+    return false;
+  };
+  std::mt19937_64 rng(61);
+  std::vector<CgcpConfig> previous;  // the last closure of each pair seen, by pair index
+  const int pairs = static_cast<int>(scene->grasps.size() * scene->placements.size());
+  previous.resize(static_cast<std::size_t>(pairs));
+  int tested = 0, states = 0;
+  for (int draw = 0; draw < 4000 && tested < 40; ++draw) {
+    for (const CgcpConfig& b : sampler.sample(ctx, rng)) {
+      CgcpConfig& a = previous[static_cast<std::size_t>(b.grasp * scene->placements.size() + b.placement)];
+      if (a.grasp < 0) {
+        a = b;
+        continue;
+      }
+      ++tested;
+      const double ra = shoulderRho(a), rb = shoulderRho(b);
+      for (int k = 0; k <= 10; ++k) {
+        CgcpConfig c;
+        type1.interpolate(a, b, k / 10.0, a.q, c);  // IK success does not matter: the base is set first
+        if (k == 0 || k == 10) {
+          const VectorX& end = k == 0 ? a.q : b.q;
+          for (int v : scene->activeVariables) EXPECT_NEAR(model.difference(end, c.q)[v], 0.0, 1e-9) << "t = " << k / 10.0;
+          continue;
+        }
+        if (atBound(c.q)) continue;  // clamped to the base's box
+        ++states;
+        const double rho = shoulderRho(c);
+        EXPECT_GE(rho, std::min(ra, rb) - 1e-9) << "t = " << k / 10.0;
+        EXPECT_LE(rho, std::max(ra, rb) + 1e-9) << "t = " << k / 10.0;
+      }
+      a = b;
+    }
+  }
+  EXPECT_EQ(tested, 40);
+  EXPECT_GE(states, 100);
+}
+
 TEST(Type1LocalPlanner, RejectsNonPositiveSteps) {
   const auto scene = loadCgcpTestScene(cgcpTestScenes()[0]);
   const CollisionWorld world(scene);

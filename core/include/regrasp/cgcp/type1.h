@@ -26,6 +26,14 @@ const char* toString(Type1Outcome outcome);
 /// previous step (the RLG local planner: "limited to act on the active joints, while the
 /// passive part of the loop follows").
 ///
+/// A planar base (x, y, yaw) carrying the passive sub-chain, its shoulder axis normal to the
+/// plane (the mobile manipulator), is interpolated relative to the moving tool target rather
+/// than in a straight line in the world: the yaw by the shortest angle as before, and the
+/// shoulder's distance and bearing from the target linearly, the base position following. The
+/// target's height above the plane is fixed by the placement, so the shoulder stays at
+/// distances between those of a and b, where the arm reaches (a straight base line cuts
+/// across the reachable annulus or leaves it). Other active joints interpolate straight.
+///
 /// Step size: the segment is first cut into n = ceil(D / stepSize) equal parameter steps, D the
 /// larger of the MotionMetric bound between a.q and b.q (robot and carried object) and the
 /// displacement of the object's bounding sphere between the two placements; any step whose
@@ -64,9 +72,19 @@ private:
   Type1Outcome follow(const CgcpConfig& a, const CgcpConfig& b, int n, double step, std::vector<CgcpConfig>& states);
   Type1Outcome advance(const CgcpConfig& a, const CgcpConfig& b, double t0, double t1, double step, int depth,
                        std::vector<CgcpConfig>& states);
+  /// Sets the planar base variables of out (at parameter t) from the shoulder's polar
+  /// coordinates about the tool targets of a, b and out.
+  void placePlanarBase(const CgcpConfig& a, const CgcpConfig& b, double t, CgcpConfig& out) const;
+  Eigen::Vector2d shoulderInPlane(const VectorX& q) const;
+
   const CollisionWorld& world_;
   PlannerSettings settings_;
   MotionMetric metric_;
+  // Planar base interpolated about the target: its x variable (y, yaw follow; -1: none), the
+  // plane frame (z = normal) at zero base motion, and the shoulder's position in it there.
+  int planarX_ = -1;
+  Pose plane_ = Pose::Identity();
+  Eigen::Vector2d shoulder_ = Eigen::Vector2d::Zero();
   KinematicsData kin_;
   std::vector<bool> passive_;  // per variable
   double lastDt_ = 0.0;  // parameter step of the last accepted state (for the predictor)
