@@ -878,10 +878,11 @@ struct ManipulationPlanner::Impl {
     mergeSegments(segs);
     const int rawSegments = static_cast<int>(segs.size());
     stage("smoothing");
-    // Smoothing is an improvement, not a requirement: it gets a share of the remaining time.
-    const StopCondition smoothing = until.withTimeout(std::max(0.5, 0.25 * std::max(0.0, settings.timeLimit - clock.seconds())));
-    removeRegrasps(segs, smoothing);
-    shortcutSegments(segs, smoothing);
+    // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of
+    // the clock, so that a seed gives the same path on any machine; a stop or the time limit
+    // firing here keeps what is smoothed so far.
+    removeRegrasps(segs, until);
+    shortcutSegments(segs, until);
     result.path.segments = std::move(segs);
     result.solved = true;
     stage("validation");
