@@ -23,17 +23,12 @@ case "$mode" in
     # Left out, each for a reason:
     # - Determinism (and DeterminismGuard) compare runs of the same build: the Release job
     #   covers them; here they would only repeat the same planner work several times slower.
-    # - ManipulationPlanner.SameSeedSameResult solves the Wall twice under the CLI-like 120 s
-    #   limit, and smoothing gets a wall-clock share of what is left (planner.cpp, "smoothing"):
-    #   10x slower, the two runs' smoothing is cut at different shortcuts (measured: the last
-    #   transit differs). The Release job runs it, as Determinism checks the same property
-    #   with an iteration bound.
     # - ValidatorRejects.* each solve the Wall again in a fresh process (ctest runs one test per
     #   process): 100-125 s apiece here, and the 120 s limit was missed; the validator code
     #   itself runs in ManipulationPlanner.SolvesTheWallSceneWithAValidPath.
     # - test_scenes is not built here (the bundled scenes and the bench CLI: planner runs the
     #   manip tests already cover); ctest lists it as test_scenes_NOT_BUILT.
-    tests=(-E '(Determinism|^ManipulationPlanner\.SameSeedSameResult$|ValidatorRejects\.|test_scenes_NOT_BUILT$)')
+    tests=(-E '(Determinism|ValidatorRejects\.|test_scenes_NOT_BUILT$)')
     ;;
   thread)
     dir=build-tsan
