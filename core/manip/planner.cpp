@@ -519,7 +519,7 @@ struct ManipulationPlanner::Impl {
   // least kMinExtension, so the component grows toward where its Type2 links may succeed (the
   // Cage: the bar slid out of the cage while the hand stays in the roof's passage, which uniform
   // draws and the visibility rule never keep).
-  ExpansionEvent extend(ExpansionEvent ev, const std::function<ExpansionEvent(ExpansionEvent&, ExpansionEvent::Outcome)>& finish) {
+  ExpansionEvent extend(ExpansionEvent ev) {
     ev.adjacency = Adjacency::Type2;
     std::vector<std::vector<int>> comps;
     for (auto& m : graph.componentMembers())
@@ -614,21 +614,23 @@ struct ManipulationPlanner::Impl {
     return finish(ev, connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
   }
 
+  // Completes an expansion's event with the graph after it, and tells the observer.
+  ExpansionEvent finish(ExpansionEvent& ev, ExpansionEvent::Outcome o) {
+    ev.outcome = o;
+    ev.componentsAfter = graph.componentCount();
+    ev.nodesAfter = static_cast<int>(graph.nodes().size());
+    ev.elapsed = clock.seconds();
+    if (observer) observer->onExpansion(ev);
+    return ev;
+  }
+
   // ---- EXPAND_MANIP_GRAPH (§5.3) -----------------------------------------------------------
   ExpansionEvent expandOnce() {
     ExpansionEvent ev;
     ev.iteration = ++iterations;
     ensureAnchors();
-    if (graph.componentCount() >= 2 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < settings.extension) {
-      return extend(ev, [&](ExpansionEvent& e, ExpansionEvent::Outcome o) {
-        e.outcome = o;
-        e.componentsAfter = graph.componentCount();
-        e.nodesAfter = static_cast<int>(graph.nodes().size());
-        e.elapsed = clock.seconds();
-        if (observer) observer->onExpansion(e);
-        return e;
-      });
-    }
+    if (graph.componentCount() >= 2 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < settings.extension)
+      return extend(ev);
     // NEW_CONFIG
     std::vector<CgcpConfig> draws;
     {
@@ -636,17 +638,9 @@ struct ManipulationPlanner::Impl {
       for (int k = 0; k < kNewConfigDraws && draws.empty() && !stop(); ++k) draws = newConfig();
       cgcpTime += sw.seconds();
     }
-    auto finish = [&](ExpansionEvent::Outcome o) {
-      ev.outcome = o;
-      ev.componentsAfter = graph.componentCount();
-      ev.nodesAfter = static_cast<int>(graph.nodes().size());
-      ev.elapsed = clock.seconds();
-      if (observer) observer->onExpansion(ev);
-      return ev;
-    };
     if (draws.empty()) {
       if (!stop()) ++consecutiveFailures;  // a stopped draw says nothing of the coverage
-      return finish(ExpansionEvent::Outcome::NoSample);
+      return finish(ev, ExpansionEvent::Outcome::NoSample);
     }
     const CgcpConfig q = draws[std::uniform_int_distribution<std::size_t>(0, draws.size() - 1)(rng)];
     ev.sample = q;
@@ -661,12 +655,12 @@ struct ManipulationPlanner::Impl {
     std::vector<MgEdge> links = testConnections(q, ev.adjacency);
     ev.linkedComponents = static_cast<int>(links.size());
     if (stop() && links.size() <= 1) {
-      return finish(ExpansionEvent::Outcome::Rejected);
+      return finish(ev, ExpansionEvent::Outcome::Rejected);
     }
     ++samplesSinceGuard;
     if (links.size() == 1) {
       ++consecutiveFailures;
-      return finish(ExpansionEvent::Outcome::Rejected);
+      return finish(ev, ExpansionEvent::Outcome::Rejected);
     }
     for (const auto& e : links) ev.mergedComponents.push_back(graph.component(e.b));
     const bool connector = !links.empty();
@@ -676,7 +670,7 @@ struct ManipulationPlanner::Impl {
       samplesSinceGuard = 0;
     }
     consecutiveFailures = 0;
-    return finish(connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
+    return finish(ev, connector ? ExpansionEvent::Outcome::Connector : ExpansionEvent::Outcome::Guard);
   }
 
   // ---- Dichotomic transform of a Type1 path (§5.3.4) -------------------------------------
