@@ -2,6 +2,7 @@
 // Helpers of the reliability tests: in-process CLI runs, a private directory per test for
 // scene variants (so a scene can name itself or its neighbours by a relative path).
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -39,6 +40,13 @@ constexpr double kSanitizerSlowdown = 4.0;
 #else
 constexpr double kSanitizerSlowdown = 1.0;
 #endif
+
+/// Peak resident set of this process, in MiB.
+inline double peakRssMiB() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
 
 /// A bound on the growth of the peak resident set, in MiB, for this build.
 inline double memoryBoundMiB(double mib) {

@@ -21,12 +21,6 @@ using namespace regrasp::test;
 
 namespace {
 
-double peakRssMiB() {
-  rusage u{};
-  ::getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
 // A sparse file of `bytes` (no blocks on disk); false when the file system cannot keep it so.
 bool sparseFile(const std::string& path, off_t bytes) {
   writeFileAt(path, "");

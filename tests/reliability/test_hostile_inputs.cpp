@@ -21,13 +21,6 @@ using namespace regrasp::test;
 
 namespace {
 
-// Peak resident set of this process, in MiB.
-double peakRssMiB() {
-  rusage u{};
-  ::getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
 // The base scene with the object's box replaced by a mesh file.
 std::string withObjectMesh(const std::string& file) {
   return replaced(baseScene(), "shape: {type: box, size: [0.30, 0.04, 0.04]}", "shape: {type: mesh, file: " + file + "}");
