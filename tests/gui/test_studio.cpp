@@ -203,9 +203,15 @@ private slots:
       sinceTick.restart();
       ++ticks;
     });
-    // A fresh roadmap, so Run (buildGraph until ntry failures) has work to do.
+    // A fresh roadmap, so Run (buildGraph until ntry failures) has work to do, with an ntry it
+    // cannot reach in the 2 s measured (the Cage converges in about that on a fast machine).
+    const PlannerSettings original = s.settings();
+    PlannerSettings endless = original;
+    endless.ntry = 1000000;
+    s.setSettings(endless);
     s.reset();
     QVERIFY(waitIdle(s, 60000));
+    s.setSettings(original);  // used from the next reset on
     const int frames = window_->viewer()->framesRendered();
     const int before = s.stats().iterations;
     s.run();

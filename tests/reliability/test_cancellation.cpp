@@ -328,7 +328,8 @@ TEST(Cancellation, DuringTheQueryAnchors) {
   ManipulationPlanner planner(s, settingsOf(*s, 0.9, 60));
   warmUp(planner, 1);
   planner.clearQuery();
-  for (double delay : {0.005, 0.05}) {
+  // The anchors take ~0.1 s here, a fraction of it on a fast machine: stop early in them.
+  for (double delay : {0.002, 0.01}) {
     const Cancellation c = cancelDuring(planner, "query anchors", 0, delay);
     ASSERT_TRUE(c.reached) << c.result.status;
     EXPECT_EQ(c.stageAtStop, "query anchors");
