@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QDropEvent>
+#include <QLabel>
 #include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
@@ -350,6 +351,34 @@ private slots:
       QTest::qWait(300);
       QVERIFY(w.player()->time() > 0);
       w.player()->pause();
+    }
+  }
+
+  void infeasibleProblemsSayWhichStageAndWhy() {
+    // The reliability suite's infeasible scenes, solved in the studio: each ends on its own with
+    // the CLI's status and reason, shown in the path player.
+    struct Case {
+      const char* file;
+      const char* status;
+      const char* reason;
+    };
+    for (const Case& c : {Case{"robot_in_collision.yaml", "invalid_start", "start state in collision"},
+                          Case{"unreachable_goal.yaml", "not_connected", "no CG∩CP configuration at the goal"}}) {
+      MainWindowOptions o;
+      o.interactive = false;
+      MainWindow w(o);
+      w.show();
+      QVERIFY(w.openScene(QStringLiteral(REGRASP_SOURCE_DIR "/tests/data/reliability/") + QLatin1String(c.file)));
+      PlanningSession& s = w.session();
+      s.solve();
+      QVERIFY2(waitIdle(s, 300000), c.file);
+      QVERIFY(s.result().has_value());
+      QCOMPARE(QString::fromStdString(s.result()->status), QString::fromLatin1(c.status));
+      QVERIFY2(s.result()->reason.find(c.reason) != std::string::npos, s.result()->reason.c_str());
+      QStringList shown;
+      for (const QLabel* l : w.player()->findChildren<QLabel*>()) shown << l->text();
+      const QString all = shown.join(QLatin1Char('\n'));
+      QVERIFY2(all.contains(QLatin1String(c.status)) && all.contains(QString::fromUtf8(c.reason)), qPrintable(all));
     }
   }
 
