@@ -116,7 +116,8 @@ ValidationReport PathValidator::validate(const PlanResult& result) const {
       auto eventEnd = [&](std::size_t w) {
         return (w == 0 && k > 0) || (w + 1 == seg.waypoints.size() && k + 1 < segs.size());
       };
-      auto check = [&](const VectorX& q, bool atEvent, int w, const char* where) {
+      // `where` is formatted only on a failure: this runs for every checked state.
+      auto check = [&](const VectorX& q, bool atEvent, int w, auto&& where) {
         ++report.statesChecked;
         ObjectState st = placed;
         if (!transit) st = held;
@@ -126,16 +127,18 @@ ValidationReport PathValidator::validate(const PlanResult& result) const {
           g = &s.grasps[other.domain];
           st = ObjectState::grasped(g->eeInObject(other.params).inverse());
         }
-        if (!ctx.valid(q, st)) fail(ki, w, std::string(where) + " in collision: " + ctx.lastCollision());
+        if (!ctx.valid(q, st)) fail(ki, w, where() + " in collision: " + ctx.lastCollision());
       };
-      for (std::size_t w = 0; w < seg.waypoints.size(); ++w) check(seg.waypoints[w], transit && eventEnd(w), static_cast<int>(w), "waypoint");
+      for (std::size_t w = 0; w < seg.waypoints.size(); ++w)
+        check(seg.waypoints[w], transit && eventEnd(w), static_cast<int>(w), [] { return std::string("waypoint"); });
       for (std::size_t w = 1; w < seg.waypoints.size(); ++w) {
         const VectorX& a = seg.waypoints[w - 1];
         const VectorX& b = seg.waypoints[w];
         const int n = metric.steps(a, b, report.resolution, !transit);
         for (int i = 1; i < n; ++i)
-          check(m.interpolate(a, b, static_cast<double>(i) / n), false, static_cast<int>(w) - 1,
-                ("motion after waypoint " + std::to_string(w - 1) + " at " + fmt(static_cast<double>(i) / n) + ":").c_str());
+          check(m.interpolate(a, b, static_cast<double>(i) / n), false, static_cast<int>(w) - 1, [&] {
+            return "motion after waypoint " + std::to_string(w - 1) + " at " + fmt(static_cast<double>(i) / n) + ":";
+          });
       }
     }
   } catch (const Failure& f) {
