@@ -568,6 +568,8 @@ struct ConnectionPlanner::Impl {
     StaticRoadmapOptions options;
     options.nodes = settings.staticRoadmapNodes;
     options.neighbours = settings.staticRoadmapNeighbors;
+    options.connectIterations = settings.staticRoadmapConnect;
+    options.connectRange = settings.rrtRange;
     options.step = settings.stepSize;
     const Scene& scene = world.scene();
     const std::uint64_t key = staticRoadmapKey(scene, options, metric, seed);

@@ -4,6 +4,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <set>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_set>
@@ -207,6 +210,75 @@ bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int 
   return true;
 }
 
+/// Adds the interior states of `path` (node `from` ... node `to`) as nodes and its segments as
+/// edges, with their boxes and sweeps.
+void addPath(CollisionContext& ctx, const MotionMetric& motion, const StaticRoadmapOptions& options,
+             StaticRoadmap& roadmap, int from, int to, const std::vector<VectorX>& path) {
+  const CollisionWorld& world = ctx.world();
+  const int bodies = static_cast<int>(world.linkBodies.size());
+  std::vector<Eigen::AlignedBox3d> boxes, sweep(bodies);
+  int prev = from;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    int next = to;
+    if (k + 1 < path.size()) {
+      ctx.robotValid(path[k]);  // valid (the tree holds it): run for the link poses
+      boxes.clear();
+      linkBodyBoxes(world, ctx.kinematics(), boxes, kSweepMargin);
+      next = roadmap.addNode(path[k], boxes);
+    }
+    const VectorX &qa = roadmap.node(prev), &qb = roadmap.node(next);
+    for (int b = 0; b < bodies; ++b) sweep[b] = roadmap.nodeBoxes(prev)[b].merged(roadmap.nodeBoxes(next)[b]);
+    robotStates(ctx, qa, qb, motion.steps(qa, qb, options.step, false), sweep);
+    roadmap.addEdge(prev, next, StaticRoadmap::Carry::Unknown, sweep);
+    prev = next;
+  }
+}
+
+// Each component of two nodes or more (largest first) is joined to the largest component by
+// one RRT-Connect attempt between its node and the largest component's node nearest each
+// other; rounds repeat while one succeeds. Single nodes are left: they are many in a cluttered
+// space, and one query end links to several roadmap nodes anyway.
+void connectComponents(CollisionContext& ctx, const MotionMetric& motion, const StaticRoadmapOptions& options,
+                       StaticRoadmap& roadmap, std::mt19937_64& rng, const StopCondition& stop) {
+  const RobotModel& model = ctx.scene().robot;
+  const StateValidity state = [&](const VectorX& q) { return ctx.robotValid(q); };
+  std::vector<Eigen::AlignedBox3d> scratch(ctx.world().linkBodies.size());
+  const EdgeValidity edge = [&](const VectorX& a, const VectorX& b) {
+    return robotStates(ctx, a, b, motion.steps(a, b, options.step, false), scratch);
+  };
+  std::set<std::pair<int, int>> tried;  // (component's first node, largest component's first node)
+  for (bool merged = true; merged && !stop();) {
+    merged = false;
+    std::map<int, std::vector<int>> members;
+    for (int i = 0; i < roadmap.nodeCount(); ++i) members[roadmap.component(i)].push_back(i);
+    std::vector<std::vector<int>> comps;
+    for (auto& [rep, m] : members) comps.push_back(std::move(m));
+    std::stable_sort(comps.begin(), comps.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+    for (std::size_t c = 1; c < comps.size() && comps[c].size() >= 2 && !stop(); ++c) {
+      if (!tried.emplace(comps[c].front(), comps[0].front()).second) continue;
+      int a = -1, b = -1;
+      double best = std::numeric_limits<double>::infinity();
+      for (int x : comps[c])
+        for (int y : comps[0])
+          if (const double d = roadmap.metric().distance(roadmap.node(x), roadmap.node(y)); d < best) {
+            best = d;
+            a = x;
+            b = y;
+          }
+      RrtConnectRequest request;
+      request.start = roadmap.node(a);
+      request.goal = roadmap.node(b);
+      request.maxIterations = options.connectIterations;
+      request.range = options.connectRange;
+      const RrtConnectResult r = rrtConnect(model, request, state, edge, rng, stop);
+      if (!r.solved()) continue;
+      addPath(ctx, motion, options, roadmap, a, b, r.path);
+      merged = true;
+      break;  // the components changed: recount
+    }
+  }
+}
+
 }  // namespace
 
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion, const JointMetric& metric,
@@ -242,6 +314,7 @@ StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& moti
       roadmap.addEdge(i, j, StaticRoadmap::Carry::Unknown, sweep);
     }
   }
+  if (options.connectIterations > 0) connectComponents(ctx, motion, options, roadmap, rng, stop);
   return roadmap;
 }
 
@@ -288,7 +361,7 @@ struct Hasher {
 std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& options, const JointMetric& metric,
                                std::uint64_t seed) {
   Hasher h;
-  h.text("regrasp static roadmap v3");
+  h.text("regrasp static roadmap v4");
   const RobotModel& robot = scene.robot;
   for (const Variable& v : robot.variables()) {
     h.text(v.name);
@@ -324,6 +397,8 @@ std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& o
   h.value(options.neighbours);
   h.value(options.step);
   h.value(options.maxSamplesPerNode);
+  h.value(options.connectIterations);
+  h.value(options.connectRange);
   h.vec(metric.weights());
   h.value(seed);
   return h.h;

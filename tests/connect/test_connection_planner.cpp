@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "connect_fixtures.h"
 #include "regrasp/connect/connection_planner.h"
@@ -243,6 +244,57 @@ TEST_F(PlannerDoor, CacheRoundTripAndKey) {
   o.step = scene->planner.stepSize;
   EXPECT_NE(staticRoadmapKey(*scene, o, m, 11), staticRoadmapKey(*scene, o, m, 12));
   std::filesystem::remove(file);
+}
+
+TEST_F(PlannerDoor, ComponentConnectionJoinsTheSidesOfTheDoorOnly) {
+  // Too few nodes and neighbours for the k-nearest rule to link the two sides through the door;
+  // RRT-Connect between components does, through the door, and cannot enter the closed room.
+  StaticRoadmapOptions o;
+  o.nodes = 40;
+  o.neighbours = 2;
+  o.step = scene->planner.stepSize;
+  const JointMetric& metric = planner->roadmap().metric();
+  auto largest = [](const StaticRoadmap& rm) {
+    std::map<int, int> size;
+    for (int i = 0; i < rm.nodeCount(); ++i) ++size[rm.component(i)];
+    int best = -1;
+    for (const auto& [c, n] : size)
+      if (best < 0 || n > size[best]) best = c;
+    return best;
+  };
+  std::mt19937_64 rng0(5);
+  const StaticRoadmap plain = buildStaticRoadmap(*ctx, planner->motionMetric(), metric, o, rng0, StopCondition());
+  ASSERT_GE(plain.componentCount(), 4) << "the test needs a roadmap split by the k-nearest rule";
+  o.connectIterations = 5000;
+  std::mt19937_64 rng(5);
+  const StaticRoadmap rm = buildStaticRoadmap(*ctx, planner->motionMetric(), metric, o, rng, StopCondition());
+  EXPECT_GT(rm.nodeCount(), plain.nodeCount());  // the RRT paths' states
+  EXPECT_LT(rm.componentCount(), plain.componentCount());
+  // Every component of two nodes or more outside the room is the largest one now.
+  std::map<int, int> size;
+  for (int i = 0; i < rm.nodeCount(); ++i) ++size[rm.component(i)];
+  const int main = largest(rm);
+  for (int i = 0; i < rm.nodeCount(); ++i) {
+    const VectorX& q = rm.node(i);
+    const bool room = q[0] > 7.5 && q[0] < 9.5 && q[1] > 7.5 && q[1] < 9.5;
+    if (room) EXPECT_NE(rm.component(i), main) << "node " << i << " in the closed room";
+    else if (size[rm.component(i)] >= 2) EXPECT_EQ(rm.component(i), main) << "node " << i;
+  }
+  bool west = false, east = false;  // the main component spans the wall
+  for (int i = 0; i < rm.nodeCount(); ++i) {
+    if (rm.component(i) != main) continue;
+    west = west || rm.node(i)[0] < 4.5;
+    east = east || rm.node(i)[0] > 5.5;
+  }
+  EXPECT_TRUE(west && east);
+  SegmentCheck check;
+  check.step = scene->planner.stepSize;
+  check.scope = CheckScope::RobotOnly;
+  check.checkEnds = true;
+  for (int e = plain.edgeCount(); e < rm.edgeCount(); ++e)
+    ASSERT_TRUE(segmentValid(*ctx, planner->motionMetric(), rm.node(rm.edge(e).a), rm.node(rm.edge(e).b),
+                             ObjectState::absent(), check))
+        << "edge " << e;
 }
 
 TEST(CacheFile, CorruptOrForeignFilesAreIgnored) {

@@ -87,12 +87,19 @@ struct StaticRoadmapOptions {
   int neighbours = 10;         // k of the k-nearest connection rule
   double step = 0.02;          // m: segment check resolution
   int maxSamplesPerNode = 200; // gives up on a scene with almost no free space
+  /// RRT-Connect iterations per attempt to join a component to the largest one (0: none).
+  int connectIterations = 0;
+  double connectRange = 0.5;   // their extension step (rad, joint space)
 };
 
 /// Samples `nodes` uniform robot-valid configurations, then links each to its k nearest
 /// (JointMetric of `metric`) by RobotOnly checks of the states segmentValid visits at the
-/// transit resolution (carrying: Unknown), recording the swept AABBs. Polls `stop` (a partial
-/// roadmap is returned when it fires).
+/// transit resolution (carrying: Unknown), recording the swept AABBs. Then, with
+/// connectIterations > 0, joins the other components of two or more nodes to the largest one by
+/// RRT-Connect between their nearest nodes (the paths' states become nodes and edges), so that
+/// the roadmap captures the connectivity of the robot's free space through narrow passages
+/// uniform samples miss: a roadmap search that fails then means what §5.2 says it means.
+/// Polls `stop` (a partial roadmap is returned when it fires).
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion,
                                  const JointMetric& metric, const StaticRoadmapOptions& options,
                                  std::mt19937_64& rng, const StopCondition& stop);
