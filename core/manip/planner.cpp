@@ -284,6 +284,16 @@ struct ManipulationPlanner::Impl {
         return scene->robot.distance(graph.nodes()[x].config.q, q.q) < scene->robot.distance(graph.nodes()[y].config.q, q.q);
       });
       const int cap = type == Adjacency::Type1 ? kType1PerComponent : kType2PerComponent;
+      if (type == Adjacency::Type2 && nodes.size() > 1) {
+        // Both Type2 variants carry the object from q's placement to the target's: the node whose
+        // object pose is nearest q's is the second candidate (robot-nearest nodes of a component
+        // across a wall may all hold the object where no transfer can take it).
+        const Pose oq = cgcpObjectPose(*scene, q);
+        const double radius = scene->object.radius();
+        auto objectDistance = [&](int n) { return poseDisplacement(oq, cgcpObjectPose(*scene, graph.nodes()[n].config), radius); };
+        const auto best = std::min_element(nodes.begin() + 1, nodes.end(), [&](int x, int y) { return objectDistance(x) < objectDistance(y); });
+        if (objectDistance(*best) < objectDistance(nodes[0])) std::rotate(nodes.begin() + 1, best, best + 1);
+      }
       for (int k = 0; k < static_cast<int>(nodes.size()) && k < cap && !stop(); ++k) {
         const CgcpConfig& target = graph.nodes()[nodes[k]].config;
         std::optional<MgEdge> e;
