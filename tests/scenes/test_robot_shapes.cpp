@@ -66,7 +66,9 @@ bool ballHitsPalm(const std::shared_ptr<const Scene>& s, const Vec3& local) {
   Pose at = Pose::Identity();
   at.translation() = kin.linkPoses[static_cast<std::size_t>(s->robot.linkIndex("gripper_palm"))] * local;
   const bool hit = !ctx.objectValid(s->start.robot, ObjectState::placed(at));
-  if (hit) EXPECT_NE(ctx.lastCollision().find("gripper_palm"), std::string::npos) << ctx.lastCollision();
+  if (hit) {
+    EXPECT_NE(ctx.lastCollision().find("gripper_palm"), std::string::npos) << ctx.lastCollision();
+  }
   return hit;
 }
 
@@ -145,7 +147,9 @@ TEST(DisablePairs, WritesAnSrdfTheSceneLoadsAndIsDeterministic) {
       ++checked;
       EXPECT_EQ(line.find("in collision in 0 samples"), std::string::npos) << line;
     }
-    if (line.find(" Never ") != std::string::npos) EXPECT_NE(line.find("in collision in 0 samples"), std::string::npos) << line;
+    if (line.find(" Never ") != std::string::npos) {
+      EXPECT_NE(line.find("in collision in 0 samples"), std::string::npos) << line;
+    }
   }
   EXPECT_GT(checked, 0) << out1;  // the arm can hit itself: not every pair is disabled
   // The scene loads the SRDF: one disabled pair per <disable_collisions>, none of them checked.
