@@ -280,20 +280,19 @@ struct ManipulationPlanner::Impl {
       std::vector<int> nodes;
       for (int n : members[rep])
         if (type == Adjacency::Type2 || sameClass(graph.nodes()[n].config, q)) nodes.push_back(n);
-      std::sort(nodes.begin(), nodes.end(), [&](int x, int y) {
-        return scene->robot.distance(graph.nodes()[x].config.q, q.q) < scene->robot.distance(graph.nodes()[y].config.q, q.q);
-      });
-      const int cap = type == Adjacency::Type1 ? kType1PerComponent : kType2PerComponent;
-      if (type == Adjacency::Type2 && nodes.size() > 1) {
-        // Both Type2 variants carry the object from q's placement to the target's: the node whose
-        // object pose is nearest q's is the second candidate (robot-nearest nodes of a component
-        // across a wall may all hold the object where no transfer can take it).
-        const Pose oq = cgcpObjectPose(*scene, q);
-        const double radius = scene->object.radius();
-        auto objectDistance = [&](int n) { return poseDisplacement(oq, cgcpObjectPose(*scene, graph.nodes()[n].config), radius); };
-        const auto best = std::min_element(nodes.begin() + 1, nodes.end(), [&](int x, int y) { return objectDistance(x) < objectDistance(y); });
-        if (objectDistance(*best) < objectDistance(nodes[0])) std::rotate(nodes.begin() + 1, best, best + 1);
+      // Nearest first. For Type2 the distance is that of CS, the robot's and the object's together:
+      // both Type2 variants carry the object from q's pose to the target's (on MobM the nodes of a
+      // component across the wall nearest in joint space hold the frame where no transfer takes it).
+      const Pose objectAtQ = cgcpObjectPose(*scene, q);
+      const double radius = scene->object.radius();
+      std::vector<double> distance(graph.nodes().size(), 0.0);
+      for (int n : nodes) {
+        const CgcpConfig& c = graph.nodes()[n].config;
+        distance[n] = scene->robot.distance(c.q, q.q);
+        if (type == Adjacency::Type2) distance[n] += poseDisplacement(objectAtQ, cgcpObjectPose(*scene, c), radius);
       }
+      std::sort(nodes.begin(), nodes.end(), [&](int x, int y) { return distance[x] < distance[y]; });
+      const int cap = type == Adjacency::Type1 ? kType1PerComponent : kType2PerComponent;
       for (int k = 0; k < static_cast<int>(nodes.size()) && k < cap && !stop(); ++k) {
         const CgcpConfig& target = graph.nodes()[nodes[k]].config;
         std::optional<MgEdge> e;
