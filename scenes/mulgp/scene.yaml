@@ -113,7 +113,7 @@ goal:
 
 planner:
   alpha: 0.9
-  ntry: 40
+  ntry: 80
   seed: 1
   step_size: 0.01
   time_limit: 60
