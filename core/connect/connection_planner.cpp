@@ -434,6 +434,22 @@ struct ConnectionPlanner::Impl {
                       fullEdgeValidity(*ctx, motion, query->object, settings.stepSize), rng, stop);
   }
 
+  /// The motion a -> b at the path validator's resolution (half the planning step; Full scope):
+  /// states a step apart can straddle a finger grazing the object as the hand backs off it, so
+  /// every piece of a returned path is re-checked there (issue 4: returned paths are valid at the
+  /// validator's resolution). Only the solution's pieces pay for it, not the refuted ones.
+  bool fine(const VectorX& a, const VectorX& b) {
+    SegmentCheck check;
+    check.step = kValidationResolution * settings.stepSize;
+    check.scope = CheckScope::Full;
+    return segmentValid(*ctx, motion, a, b, query->object, check);
+  }
+  bool fine(const std::vector<VectorX>& path) {
+    for (std::size_t i = 1; i < path.size(); ++i)
+      if (!fine(path[i - 1], path[i])) return false;
+    return true;
+  }
+
   ConnectionStatus stopStatus(const StopCondition& stop) const {
     return stop.terminated() ? ConnectionStatus::Aborted : ConnectionStatus::Timeout;
   }
@@ -457,6 +473,11 @@ struct ConnectionPlanner::Impl {
       const int k = static_cast<int>(edges.size());
       for (int i = 0; i < k && !failed;) {
         if (!blocked(edges[i])) {
+          if (!fine(vertex(vertices[i]), vertex(vertices[i + 1]))) {
+            settle(edges[i], false);  // free at the planning step only: repaired like any other
+            failed = true;
+            break;
+          }
           path.push_back(vertex(vertices[i + 1]));
           ++i;
           continue;
@@ -464,7 +485,7 @@ struct ConnectionPlanner::Impl {
         int j = i;  // the stretch covers edges [i, j)
         while (j < k && blocked(edges[j])) ++j;  // an edge into an invalid node is blocked too
         RrtConnectResult r = rrt(vertex(vertices[i]), vertex(vertices[j]), stop);
-        if (r.solved()) {
+        if (r.solved() && fine(r.path)) {
           path.insert(path.end(), r.path.begin() + 1, r.path.end());
           ++repairs;
         } else if (r.status == RrtConnectStatus::Timeout || r.status == RrtConnectStatus::Aborted) {
@@ -476,7 +497,7 @@ struct ConnectionPlanner::Impl {
         }
         i = j;
       }
-      if (failed) continue;  // route round the stretch that could not be repaired
+      if (failed) continue;  // route round the stretch that could not be repaired (or the edge found blocked)
       result.repairs = repairs;
       if (repairs > 0) {
         ++stats.dynamicUpdates;
@@ -537,6 +558,7 @@ struct ConnectionPlanner::Impl {
     const int direct = roadmap.edgeCount();
     beginEdge(direct);
     advanceEdge(direct, std::numeric_limits<std::size_t>::max());
+    if (edgeLabel[direct] == EdgeLabel::Free && !fine(from, to)) edgeLabel[direct] = EdgeLabel::Blocked;
     if (edgeLabel[direct] == EdgeLabel::Free) {
       result.path = {from, to};
       result.status = ConnectionStatus::Solved;
@@ -548,6 +570,7 @@ struct ConnectionPlanner::Impl {
     result.fallback = true;
     ++stats.fallbacks;
     RrtConnectResult r = rrt(from, to, stop);
+    if (r.solved() && !fine(r.path)) r.status = RrtConnectStatus::IterationLimit;  // no valid path found
     switch (r.status) {
       case RrtConnectStatus::Solved:
         result.status = ConnectionStatus::Solved;

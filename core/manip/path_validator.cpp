@@ -41,7 +41,7 @@ ValidationReport PathValidator::validate(const PlanResult& result) const {
   const Scene& s = *scene_;
   const RobotModel& m = s.robot;
   ValidationReport report;
-  report.resolution = 0.5 * s.planner.stepSize;
+  report.resolution = kValidationResolution * s.planner.stepSize;
   CollisionContext ctx(*world_);
   MotionMetric metric(s);
   KinematicsData kin(m);

@@ -42,7 +42,6 @@ constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
 constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
 constexpr int kTraceSamples = 24;          // points per drawn edge
-constexpr double kStraightResolution = 0.5; // straight motions checked at 0.5 step_size, as PathValidator does
 constexpr int kExtensionTries = 10;        // extension attempts per extension expansion
 constexpr double kMinExtension = 0.03;     // m: object displacement an extension must reach to be kept
 
@@ -113,7 +112,7 @@ struct ManipulationPlanner::Impl {
     SegmentCheck check;
     // The validator's resolution: a motion accepted here passes its checks too (a hand entering
     // a passage can graze its edge between two states step_size apart).
-    check.step = kStraightResolution * settings.stepSize;
+    check.step = kValidationResolution * settings.stepSize;
     return segmentValid(ctx, metric, a, b, object, check);
   }
 

@@ -36,7 +36,7 @@ struct PlannerDoor : PlanarDoor {
   }
   ::testing::AssertionResult valid(const ConnectionResult& r, const ObjectState& object) {
     std::string why;
-    if (pathValid(*ctx, planner->motionMetric(), r.path, object, scene->planner.stepSize, &why))
+    if (pathValid(*ctx, planner->motionMetric(), r.path, object, kValidationResolution * scene->planner.stepSize, &why))
       return ::testing::AssertionSuccess();
     return ::testing::AssertionFailure() << why;
   }
@@ -277,8 +277,11 @@ TEST_F(PlannerDoor, ComponentConnectionJoinsTheSidesOfTheDoorOnly) {
   for (int i = 0; i < rm.nodeCount(); ++i) {
     const VectorX& q = rm.node(i);
     const bool room = q[0] > 7.5 && q[0] < 9.5 && q[1] > 7.5 && q[1] < 9.5;
-    if (room) EXPECT_NE(rm.component(i), main) << "node " << i << " in the closed room";
-    else if (size[rm.component(i)] >= 2) EXPECT_EQ(rm.component(i), main) << "node " << i;
+    if (room) {
+      EXPECT_NE(rm.component(i), main) << "node " << i << " in the closed room";
+    } else if (size[rm.component(i)] >= 2) {
+      EXPECT_EQ(rm.component(i), main) << "node " << i;
+    }
   }
   bool west = false, east = false;  // the main component spans the wall
   for (int i = 0; i < rm.nodeCount(); ++i) {
@@ -345,7 +348,7 @@ struct Cage : ::testing::Test {
       if (!r.solved()) continue;
       ++solved;
       std::string why;
-      EXPECT_TRUE(pathValid(*ctx, planner->motionMetric(), r.path, d->query.object, scene->planner.stepSize, &why))
+      EXPECT_TRUE(pathValid(*ctx, planner->motionMetric(), r.path, d->query.object, kValidationResolution * scene->planner.stepSize, &why))
           << why;
       EXPECT_EQ(r.path.front(), d->query.from);
       EXPECT_EQ(r.path.back(), d->query.to);

@@ -31,6 +31,10 @@ enum class CheckScope {
   ObjectOnly,   // pairs involving the object (labelling static-roadmap edges)
 };
 
+/// The path validator's resolution, as a fraction of step_size: planners check what they return
+/// at this step so the validator accepts it.
+constexpr double kValidationResolution = 0.5;
+
 struct SegmentCheck {
   double step = 0.02;           // m: max point displacement between two checked states
   CheckScope scope = CheckScope::Full;

@@ -35,7 +35,7 @@ struct ConnectionQuery {
 
 struct ConnectionResult {
   ConnectionStatus status = ConnectionStatus::NoPath;
-  std::vector<VectorX> path;   // from ... to; valid at settings.stepSize (Full scope)
+  std::vector<VectorX> path;   // from ... to; valid at the validator's resolution (Full scope)
   int repairs = 0;             // blocked stretches replaced by an RRT-Connect path
   int blockedEdges = 0;        // roadmap or query edges found blocked during this query
   int edgesLabelled = 0;       // edges whose status against the object this query settled
