@@ -69,6 +69,8 @@ struct ManipulationPlanner::Impl {
   int iterations = 0, consecutiveFailures = 0;
   int samplesForLastGuard = 1, samplesSinceGuard = 0;  // for the coverage estimate
   bool roadmapReady = false, anchorsReady = false;
+  bool validatorResolution = false;  // connection queries re-check their paths at the validator's step
+  int replanned = 0;                  // route motions certify() planned again
   std::vector<int> startAnchors, goalAnchors;
   std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
   std::string problem;                 // why start or goal is unusable, when it is
@@ -129,6 +131,7 @@ struct ManipulationPlanner::Impl {
     q.object = object;
     q.budgetSeconds = kQueryBudget;
     q.rrtIterations = kQueryRrtIterations;
+    q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;
     const StopCondition queryStop =
@@ -729,6 +732,34 @@ struct ManipulationPlanner::Impl {
     return true;
   }
 
+  // ---- Certification of the route ---------------------------------------------------------
+  // Transit and transfer motions found while expanding are valid at the planning step (most are
+  // never used, and checking them twice as finely cost MulGP 1.7x its time); the route's motions
+  // are checked at the validator's resolution here, and one that fails there (a finger grazing
+  // the object between two states a step apart) is planned again at that resolution. From here
+  // on every query checks its result that way (smoothing included).
+  std::optional<std::string> certify(std::vector<Segment>& segs) {
+    validatorResolution = true;
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      Segment& seg = segs[k];
+      const ObjectState object = seg.kind == Segment::Kind::Transit ? resting(seg.domain, seg.params) : held(seg.domain, seg.params);
+      std::vector<VectorX> out{seg.waypoints.front()};
+      for (std::size_t w = 1; w < seg.waypoints.size(); ++w) {
+        if (straight(seg.waypoints[w - 1], seg.waypoints[w], object)) {
+          out.push_back(seg.waypoints[w]);
+          continue;
+        }
+        ++replanned;
+        auto m = motion(seg.waypoints[w - 1], seg.waypoints[w], object, false);
+        if (!m) return "segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
+                        ": not valid at the validator's resolution and not re-planned there";
+        out.insert(out.end(), m->begin() + 1, m->end());
+      }
+      seg.waypoints = std::move(out);
+    }
+    return std::nullopt;
+  }
+
   // ---- Smoothing ---------------------------------------------------------------------------
   static bool sameLeaf(const Segment& x, const Segment& y) {
     return x.kind == y.kind && x.domain == y.domain && (x.params - y.params).norm() <= 1e-12;
@@ -822,6 +853,7 @@ struct ManipulationPlanner::Impl {
 
   PlannerStatus build(const StopCondition& until, bool untilSolvable) {
     stop = until;
+    validatorResolution = false;
     ensureAnchors();
     // Anchors are drawn once per query: without one at the start or the goal, no expansion can
     // connect them.
@@ -878,6 +910,9 @@ struct ManipulationPlanner::Impl {
     }
     segs.push_back(anchorLinks.at(route->last));
     mergeSegments(segs);
+    stage("certification");
+    if (auto why = certify(segs))
+      return fail(stop() ? (stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout) : PlannerStatus::TransformFailed, *why);
     const int rawSegments = static_cast<int>(segs.size());
     stage("smoothing");
     // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of
@@ -899,6 +934,7 @@ struct ManipulationPlanner::Impl {
     }
     result.stats = statsJson(result);
     result.stats["segments_before_smoothing"] = rawSegments;
+    result.stats["certification_replans"] = replanned;
     return result;
   }
 

@@ -31,11 +31,16 @@ struct ConnectionQuery {
   /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
   /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
   double escapeDistance = 0.08;
+  /// Re-check the returned path at the validator's resolution (half the step), repairing what
+  /// fails there. Off, the path is valid at the step only: cheaper where most results are never
+  /// used (the manipulation planner's expansion, which certifies its final route instead).
+  bool validatorResolution = true;
 };
 
 struct ConnectionResult {
   ConnectionStatus status = ConnectionStatus::NoPath;
-  std::vector<VectorX> path;   // from ... to; valid at the validator's resolution (Full scope)
+  std::vector<VectorX> path;   // from ... to; valid at the validator's resolution (Full scope; at
+                               // the step when the query's validatorResolution is off)
   int repairs = 0;             // blocked stretches replaced by an RRT-Connect path
   int blockedEdges = 0;        // roadmap or query edges found blocked during this query
   int edgesLabelled = 0;       // edges whose status against the object this query settled
