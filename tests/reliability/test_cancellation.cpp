@@ -354,7 +354,7 @@ class AfterTheGraph : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(AfterTheGraph, CancelsWithinTheBound) {
   // The Wall scene solves in seconds: the query, the dichotomic transform, smoothing and
-  // validation are reached.
+  // validation are reached (certification too).
   auto s = scene("wall");
   ManipulationPlanner planner(s, settingsOf(*s, 0.9));
   const Cancellation c = cancelDuring(planner, GetParam(), 0, 0.0);
@@ -363,7 +363,7 @@ TEST_P(AfterTheGraph, CancelsWithinTheBound) {
   EXPECT_NE(c.result.status, "timeout") << c.result.reason;
 }
 
-INSTANTIATE_TEST_SUITE_P(Wall, AfterTheGraph, ::testing::Values("transform", "smoothing", "validation"),
+INSTANTIATE_TEST_SUITE_P(Wall, AfterTheGraph, ::testing::Values("transform", "certification", "smoothing", "validation"),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 TEST(Cancellation, TerminateBeforeSolveReturnsAtOnce) {
