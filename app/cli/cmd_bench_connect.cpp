@@ -281,6 +281,9 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     }
     d->query.budgetSeconds = budget;
     d->query.rrtIterations = settings.rrtMaxIterations;
+    // All three planners check at step_size and are validated there below: the labelled planner's
+    // extra pass at the validator's resolution would be work the other two do not do.
+    d->query.validatorResolution = false;
     queries.push_back(std::move(*d));
   }
   auto pathStates = [&](const std::vector<VectorX>& path, const DrawnQuery& d) {
