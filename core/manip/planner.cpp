@@ -41,6 +41,7 @@ constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
 // loaded or not (docs/reliability.md, determinism). The clock budget is a safety net only.
 constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
+constexpr int kCertifyBudget = 10;         // a route motion re-planned by certify() gets 10 query budgets
 constexpr int kTraceSamples = 24;          // points per drawn edge
 constexpr int kExtensionTries = 10;        // extension attempts per extension expansion
 constexpr double kMinExtension = 0.03;     // m: object displacement an extension must reach to be kept
@@ -71,6 +72,7 @@ struct ManipulationPlanner::Impl {
   bool roadmapReady = false, anchorsReady = false;
   bool validatorResolution = false;  // connection queries re-check their paths at the validator's step
   int replanned = 0;                  // route motions certify() planned again
+  bool certifying = false;            // in certify(): its re-plans get kCertifyBudget query budgets
   std::vector<int> startAnchors, goalAnchors;
   std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
   std::string problem;                 // why start or goal is unusable, when it is
@@ -134,8 +136,8 @@ struct ManipulationPlanner::Impl {
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;
-    const StopCondition queryStop =
-        stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= static_cast<std::uint64_t>(settings.queryChecks); });
+    const std::uint64_t budget = static_cast<std::uint64_t>(settings.queryChecks) * (certifying ? kCertifyBudget : 1);
+    const StopCondition queryStop = stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= budget; });
     ConnectionResult r = connection.plan(q, ctx, queryStop);
     connectionTime += sw.seconds();
     if (!r.solved()) {
@@ -740,6 +742,11 @@ struct ManipulationPlanner::Impl {
   // on every query checks its result that way (smoothing included).
   std::optional<std::string> certify(std::vector<Segment>& segs) {
     validatorResolution = true;
+    certifying = true;
+    const auto done = [this](std::optional<std::string> why) {
+      certifying = false;
+      return why;
+    };
     for (std::size_t k = 0; k < segs.size(); ++k) {
       Segment& seg = segs[k];
       const ObjectState object = seg.kind == Segment::Kind::Transit ? resting(seg.domain, seg.params) : held(seg.domain, seg.params);
@@ -751,13 +758,14 @@ struct ManipulationPlanner::Impl {
         }
         ++replanned;
         auto m = motion(seg.waypoints[w - 1], seg.waypoints[w], object, false);
-        if (!m) return "segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
-                        ": not valid at the validator's resolution and not re-planned there";
+        if (!m) return done("segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
+                            ": not valid at the validator's resolution and not re-planned there within " +
+                            std::to_string(kCertifyBudget * settings.queryChecks) + " checks");
         out.insert(out.end(), m->begin() + 1, m->end());
       }
       seg.waypoints = std::move(out);
     }
-    return std::nullopt;
+    return done(std::nullopt);
   }
 
   // ---- Smoothing ---------------------------------------------------------------------------
