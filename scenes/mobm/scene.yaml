@@ -130,3 +130,6 @@ planner:
   time_limit: 60
   ik_branches: 4
   ik_restarts: 20
+  # Components grow along CG∩CP by extensions (docs/architecture.md), as in the Cage: seeds 1-12
+  # at 60 s, 7 solved with 0.5 against 4 without. Local sampling (the Cage's 0.5) solved none of 1-6.
+  extension: 0.5
