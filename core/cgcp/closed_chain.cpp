@@ -1,5 +1,6 @@
 #include "regrasp/cgcp/closed_chain.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -49,6 +50,43 @@ VectorX cgcpReferenceConfiguration(const Scene& scene) {
   VectorX q = VectorX::Zero(scene.robot.dof());
   scene.robot.enforceBounds(q);
   return q;
+}
+
+std::optional<PlanarBase> findPlanarBase(const Scene& scene, KinematicsData& kin) {
+  const RobotModel& model = scene.robot;
+  const std::vector<int> chain = model.chainVariables(scene.endEffector);
+  const auto isPassive = [&](int v) {
+    return std::find(scene.passiveVariables.begin(), scene.passiveVariables.end(), v) != scene.passiveVariables.end();
+  };
+  const auto first = std::find_if(chain.begin(), chain.end(), isPassive);  // root-to-tip order
+  if (first == chain.end()) return std::nullopt;
+  const int shoulder = model.variables()[static_cast<std::size_t>(*first)].joint;
+  const int shoulderParent = model.joints()[static_cast<std::size_t>(shoulder)].parentLink;
+  std::vector<int> upstream;  // active variables on the chain that move the shoulder
+  for (int v : scene.activeVariables)
+    if (std::find(chain.begin(), chain.end(), v) != chain.end() && model.linkMovesWith(shoulderParent, v))
+      upstream.push_back(v);
+  if (upstream.size() != 3) return std::nullopt;
+  const int j = model.variables()[static_cast<std::size_t>(upstream.front())].joint;
+  const Joint& joint = model.joints()[static_cast<std::size_t>(j)];
+  if (joint.type != JointType::Planar) return std::nullopt;
+  for (int k = 0; k < 3; ++k)
+    if (std::find(upstream.begin(), upstream.end(), joint.firstVariable + k) == upstream.end()) return std::nullopt;
+  VectorX q = cgcpReferenceConfiguration(scene);
+  for (int k = 0; k < 3; ++k) q[joint.firstVariable + k] = 0.0;
+  forwardKinematics(model, scene.robotBase, q, kin);
+  PlanarBase base;
+  base.joint = j;
+  base.x = joint.firstVariable;
+  base.plane = kin.jointFrames[static_cast<std::size_t>(j)];
+  base.plane.linear() = base.plane.linear() * Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), joint.axis).toRotationMatrix();
+  const Pose& frame = kin.jointFrames[static_cast<std::size_t>(shoulder)];
+  const Vec3 axis = (frame.linear() * model.joints()[static_cast<std::size_t>(shoulder)].axis).normalized();
+  const double along = axis.dot(base.plane.linear().col(2));
+  if (std::abs(along) < 1.0 - 1e-9) return std::nullopt;  // tilted shoulder
+  base.shoulder = base.plane.inverse() * frame.translation();
+  base.axisSign = along > 0 ? 1.0 : -1.0;
+  return base;
 }
 
 double cgcpDistance(const Scene& scene, const CgcpConfig& a, const CgcpConfig& b) {

@@ -43,26 +43,10 @@ ClosedChainSampler::ClosedChainSampler(const CollisionWorld& world, const Planne
     return;
   }
   activeSampling_ = ActiveSampling::Rejection;
-  // A planar base carrying a shoulder whose axis is the plane normal: sample it directly.
-  const int j = model.variables()[static_cast<std::size_t>(upstreamActive_.front())].joint;
-  const Joint& joint = model.joints()[static_cast<std::size_t>(j)];
-  if (joint.type != JointType::Planar || upstreamActive_.size() != 3) return;
-  for (int k = 0; k < 3; ++k)
-    if (!contains(upstreamActive_, joint.firstVariable + k)) return;
-  VectorX q = reference_;
-  for (int k = 0; k < 3; ++k) q[joint.firstVariable + k] = 0.0;
-  forwardKinematics(model, s.robotBase, q, kin_);
-  const Mat3 r = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), joint.axis).toRotationMatrix();
-  Pose plane = kin_.jointFrames[static_cast<std::size_t>(j)];
-  plane.linear() = plane.linear() * r;
-  const PassiveReach::Axis axis = reach_.axis(model, kin_);
-  const double along = axis.direction.dot(plane.linear().col(2));
-  if (std::abs(along) < 1.0 - 1e-9) return;  // tilted shoulder: fall back on rejection
-  planarJoint_ = j;
-  planarFrame_ = plane;
-  shoulderInPlane_ = plane.inverse() * axis.origin;
-  axisSign_ = along > 0 ? 1.0 : -1.0;
-  activeSampling_ = ActiveSampling::PlanarBase;
+  // A planar base carrying a shoulder whose axis is the plane normal: sample it directly (else,
+  // e.g. a tilted shoulder, rejection).
+  planar_ = findPlanarBase(s, kin_);
+  if (planar_) activeSampling_ = ActiveSampling::PlanarBase;
 }
 
 IkRequest ClosedChainSampler::passiveRequest(const Pose& target) const {
@@ -88,14 +72,13 @@ void ClosedChainSampler::sampleUniform(const std::vector<int>& vars, VectorX& q,
 
 bool ClosedChainSampler::samplePlanarBase(const Pose& toolTarget, VectorX& q, std::mt19937_64& rng) {
   const RobotModel& model = scene().robot;
-  const Joint& joint = model.joints()[static_cast<std::size_t>(planarJoint_)];
-  const int vx = joint.firstVariable, vy = vx + 1, vyaw = vx + 2;
+  const int vx = planar_->x, vy = vx + 1, vyaw = vx + 2;
   const Variable& X = model.variables()[static_cast<std::size_t>(vx)];
   const Variable& Y = model.variables()[static_cast<std::size_t>(vy)];
   const Variable& Yaw = model.variables()[static_cast<std::size_t>(vyaw)];
-  const Vec3 t = planarFrame_.inverse() * toolTarget.translation();
+  const Vec3 t = planar_->plane.inverse() * toolTarget.translation();
   // The base moves in the plane, so the target's height along the shoulder axis is fixed.
-  const double h = axisSign_ * (t.z() - shoulderInPlane_.z());
+  const double h = planar_->axisSign * (t.z() - planar_->shoulder.z());
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int attempt = 0; attempt < kRlgAttempts; ++attempt) {
     double rho = 0.0;
@@ -103,7 +86,7 @@ bool ClosedChainSampler::samplePlanarBase(const Pose& toolTarget, VectorX& q, st
     const double phi = 2.0 * kPi * unit(rng);
     const double yaw = Yaw.lower + unit(rng) * (Yaw.upper - Yaw.lower);
     const Eigen::Vector2d shoulder = t.head<2>() - rho * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-    const Eigen::Vector2d offset = Eigen::Rotation2Dd(yaw) * shoulderInPlane_.head<2>();
+    const Eigen::Vector2d offset = Eigen::Rotation2Dd(yaw) * planar_->shoulder.head<2>();
     const Eigen::Vector2d xy = shoulder - offset;
     if (xy.x() < X.lower || xy.x() > X.upper || xy.y() < Y.lower || xy.y() > Y.upper) continue;
     q[vx] = xy.x();

@@ -46,47 +46,18 @@ Type1LocalPlanner::Type1LocalPlanner(const CollisionWorld& world, const PlannerS
   if (!(settings.stepSize > 0.0) || !(settings.maxJointStep > 0.0))
     throw std::invalid_argument("Type1 local planner: step_size and max_joint_step must be positive");
   for (int v : world.scene().passiveVariables) passive_[static_cast<std::size_t>(v)] = true;
-  // A planar base right upstream of the passive sub-chain (the same test as the closed-chain
-  // sampler's ActiveSampling::PlanarBase): x, y, yaw of one planar joint are the only active
-  // variables moving the first passive joint, whose axis is the plane normal.
-  const Scene& s = world.scene();
-  const RobotModel& model = s.robot;
-  const std::vector<int> chain = model.chainVariables(s.endEffector);
-  int shoulder = -1;
-  for (int v : chain)
-    if (shoulder < 0 && passive_[static_cast<std::size_t>(v)]) shoulder = model.variables()[static_cast<std::size_t>(v)].joint;
-  if (shoulder < 0 || s.activeVariables.empty()) return;
-  const int shoulderParent = model.joints()[static_cast<std::size_t>(shoulder)].parentLink;
-  std::vector<int> upstream;
-  for (int v : s.activeVariables)
-    if (std::find(chain.begin(), chain.end(), v) != chain.end() && model.linkMovesWith(shoulderParent, v))
-      upstream.push_back(v);
-  if (upstream.size() != 3) return;
-  const int j = model.variables()[static_cast<std::size_t>(upstream.front())].joint;
-  const Joint& joint = model.joints()[static_cast<std::size_t>(j)];
-  if (joint.type != JointType::Planar) return;
-  for (int k = 0; k < 3; ++k)
-    if (std::find(upstream.begin(), upstream.end(), joint.firstVariable + k) == upstream.end()) return;
-  VectorX q = cgcpReferenceConfiguration(s);
-  for (int k = 0; k < 3; ++k) q[joint.firstVariable + k] = 0.0;
-  forwardKinematics(model, s.robotBase, q, kin_);
-  Pose plane = kin_.jointFrames[static_cast<std::size_t>(j)];
-  plane.linear() = plane.linear() * Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), joint.axis).toRotationMatrix();
-  const Pose& frame = kin_.jointFrames[static_cast<std::size_t>(shoulder)];
-  const Vec3 axis = (frame.linear() * model.joints()[static_cast<std::size_t>(shoulder)].axis).normalized();
-  if (std::abs(axis.dot(plane.linear().col(2))) < 1.0 - 1e-9) return;  // tilted shoulder: straight line
-  planarX_ = joint.firstVariable;
-  plane_ = plane;
-  shoulder_ = (plane.inverse() * frame.translation()).head<2>();
+  // A planar base right upstream of the passive sub-chain is interpolated about the target.
+  planar_ = findPlanarBase(world.scene(), kin_);
 }
 
 Eigen::Vector2d Type1LocalPlanner::shoulderInPlane(const VectorX& q) const {
-  return Eigen::Vector2d(q[planarX_], q[planarX_ + 1]) + Eigen::Rotation2Dd(q[planarX_ + 2]) * shoulder_;
+  const int x = planar_->x;
+  return Eigen::Vector2d(q[x], q[x + 1]) + Eigen::Rotation2Dd(q[x + 2]) * planar_->shoulder.head<2>();
 }
 
 void Type1LocalPlanner::placePlanarBase(const CgcpConfig& a, const CgcpConfig& b, double t, CgcpConfig& out) const {
   const Scene& s = world_.scene();
-  const Pose toPlane = plane_.inverse();
+  const Pose toPlane = planar_->plane.inverse();
   const auto target = [&](const CgcpConfig& c) -> Eigen::Vector2d {
     return (toPlane * cgcpToolTarget(s, c).translation()).head<2>();
   };
@@ -98,11 +69,12 @@ void Type1LocalPlanner::placePlanarBase(const CgcpConfig& a, const CgcpConfig& b
   // out's yaw is already interpolated (shortest angle); the base position puts the shoulder
   // at (r, phi) about out's target.
   const Eigen::Vector2d shoulder = target(out) + r * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-  const Eigen::Vector2d xy = shoulder - Eigen::Rotation2Dd(out.q[planarX_ + 2]) * shoulder_;
+  const int x = planar_->x;
+  const Eigen::Vector2d xy = shoulder - Eigen::Rotation2Dd(out.q[x + 2]) * planar_->shoulder.head<2>();
   // The path is no longer straight, so it may leave the base's box: clamp (continuously).
   for (int k = 0; k < 2; ++k) {
-    const Variable& v = s.robot.variables()[static_cast<std::size_t>(planarX_ + k)];
-    out.q[planarX_ + k] = std::min(v.upper, std::max(v.lower, xy[k]));
+    const Variable& v = s.robot.variables()[static_cast<std::size_t>(x + k)];
+    out.q[x + k] = std::min(v.upper, std::max(v.lower, xy[k]));
   }
 }
 
@@ -115,7 +87,7 @@ bool Type1LocalPlanner::interpolate(const CgcpConfig& a, const CgcpConfig& b, do
   out.qPlace = s.placements[static_cast<std::size_t>(a.placement)].chain.interpolate(a.qPlace, b.qPlace, t);
   // Active joints along the straight line; passive joints start where the previous step ended.
   out.q = s.robot.interpolate(a.q, b.q, t);
-  if (planarX_ >= 0) placePlanarBase(a, b, t, out);
+  if (planar_) placePlanarBase(a, b, t, out);
   for (int v : s.passiveVariables) out.q[v] = seed[v];
   IkRequest r;
   r.link = s.endEffector;

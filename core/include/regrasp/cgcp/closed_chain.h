@@ -1,6 +1,7 @@
 #pragma once
 // CG∩CP as a virtual closed chain (paper §4.2, §5.1): configurations, RLG-style sampling with
 // IK closure of the passive joints (Cortés, Siméon & Laumond 2002), and the Type1 local planner.
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -30,6 +31,20 @@ ObjectState graspedState(const Scene& scene, const CgcpConfig& c);
 /// Robot configuration that variables outside the closed chain keep (e.g. finger joints): the
 /// scene's start configuration, or the zero vector within bounds when the start has none.
 VectorX cgcpReferenceConfiguration(const Scene& scene);
+/// A planar base (x, y, yaw of one planar joint) as the only active joints that move the passive
+/// sub-chain, whose first joint (the shoulder) turns about the plane's normal: the closed-chain
+/// sampler places the shoulder directly, the Type1 planner interpolates it about the target.
+struct PlanarBase {
+  int joint = -1;                  // the planar joint (index in model.joints())
+  int x = -1;                      // its x variable; y and yaw follow
+  Pose plane = Pose::Identity();   // the plane frame (z = normal) with the base at zero
+  Vec3 shoulder = Vec3::Zero();    // the shoulder axis origin in that frame, base at zero
+  double axisSign = 1.0;           // +1 when the shoulder axis points along the plane's z
+};
+/// The scene's planar base, or nullopt (no active joint upstream of the shoulder, other active
+/// joints, a tilted shoulder). `kin` is scratch space for the forward kinematics.
+std::optional<PlanarBase> findPlanarBase(const Scene& scene, KinematicsData& kin);
+
 /// Distance between two CG∩CP configurations: robot joint distance plus the Euclidean
 /// distances of the grasp and placement parameters (only meaningful for the same (i, j)).
 double cgcpDistance(const Scene& scene, const CgcpConfig& a, const CgcpConfig& b);

@@ -84,12 +84,7 @@ private:
   VectorX reference_;
   std::vector<int> upstreamActive_, downstreamActive_;
   ActiveSampling activeSampling_ = ActiveSampling::None;
-  // Planar base: the planar frame Q (z = plane normal), the shoulder origin s in Q at zero
-  // base motion, and the sign of the shoulder axis along Q's z.
-  int planarJoint_ = -1;
-  Pose planarFrame_ = Pose::Identity();
-  Vec3 shoulderInPlane_ = Vec3::Zero();
-  double axisSign_ = 1.0;
+  std::optional<PlanarBase> planar_;  // when activeSampling_ is PlanarBase
   SamplerCounters counters_;
 };
 

@@ -3,6 +3,7 @@
 // which grasp and placement change together while the loop stays closed.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "regrasp/cgcp/closed_chain.h"
@@ -80,11 +81,7 @@ private:
   const CollisionWorld& world_;
   PlannerSettings settings_;
   MotionMetric metric_;
-  // Planar base interpolated about the target: its x variable (y, yaw follow; -1: none), the
-  // plane frame (z = normal) at zero base motion, and the shoulder's position in it there.
-  int planarX_ = -1;
-  Pose plane_ = Pose::Identity();
-  Eigen::Vector2d shoulder_ = Eigen::Vector2d::Zero();
+  std::optional<PlanarBase> planar_;  // a planar base, interpolated about the target
   KinematicsData kin_;
   std::vector<bool> passive_;  // per variable
   double lastDt_ = 0.0;  // parameter step of the last accepted state (for the predictor)
