@@ -25,6 +25,7 @@ namespace {
 struct Failure {
   Violation v;
 };
+struct Stopped {};
 
 [[noreturn]] void fail(int segment, int waypoint, const std::string& what) { throw Failure{{segment, waypoint, what}}; }
 
@@ -37,7 +38,7 @@ std::string fmt(double v) {
 
 }  // namespace
 
-ValidationReport PathValidator::validate(const PlanResult& result) const {
+ValidationReport PathValidator::validate(const PlanResult& result, const StopCondition& stop) const {
   const Scene& s = *scene_;
   const RobotModel& m = s.robot;
   ValidationReport report;
@@ -118,6 +119,7 @@ ValidationReport PathValidator::validate(const PlanResult& result) const {
       };
       // `where` is formatted only on a failure: this runs for every checked state.
       auto check = [&](const VectorX& q, bool atEvent, int w, auto&& where) {
+        if (stop()) throw Stopped{};
         ++report.statesChecked;
         ObjectState st = placed;
         if (!transit) st = held;
@@ -144,6 +146,10 @@ ValidationReport PathValidator::validate(const PlanResult& result) const {
   } catch (const Failure& f) {
     report.valid = false;
     report.first = f.v;
+  } catch (const Stopped&) {
+    report.valid = false;
+    report.stopped = true;
+    report.first = Violation{-1, -1, "stopped after " + std::to_string(report.statesChecked) + " states, before the whole path was checked"};
   }
   return report;
 }

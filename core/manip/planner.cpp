@@ -752,6 +752,7 @@ struct ManipulationPlanner::Impl {
       const ObjectState object = seg.kind == Segment::Kind::Transit ? resting(seg.domain, seg.params) : held(seg.domain, seg.params);
       std::vector<VectorX> out{seg.waypoints.front()};
       for (std::size_t w = 1; w < seg.waypoints.size(); ++w) {
+        if (stop()) return done("stopped while certifying segment " + std::to_string(k));
         if (straight(seg.waypoints[w - 1], seg.waypoints[w], object)) {
           out.push_back(seg.waypoints[w]);
           continue;
@@ -917,6 +918,9 @@ struct ManipulationPlanner::Impl {
                         std::to_string(kMaxDichotomyDepth));
     }
     segs.push_back(anchorLinks.at(route->last));
+    // Type2 edges carry their motions, so a route of them transforms without polling: Stop is
+    // honoured here rather than left to the certification's first failing motion.
+    if (stop.terminated()) return fail(PlannerStatus::Aborted, "stopped during the dichotomic transform");
     mergeSegments(segs);
     stage("certification");
     if (auto why = certify(segs))
@@ -924,15 +928,21 @@ struct ManipulationPlanner::Impl {
     const int rawSegments = static_cast<int>(segs.size());
     stage("smoothing");
     // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of
-    // the clock, so that a seed gives the same path on any machine; a stop or the time limit
-    // firing here keeps what is smoothed so far.
+    // the clock, so that a seed gives the same path on any machine; the time limit firing here
+    // keeps what is smoothed so far (Stop aborts, at the validation below).
     removeRegrasps(segs, until);
     shortcutSegments(segs, until);
     result.path.segments = std::move(segs);
     result.solved = true;
     stage("validation");
+    // The time limit does not cut the validation short (a path found is worth its verdict, and
+    // the pass is linear in its length); Stop does, and then nothing unvalidated is returned.
     PathValidator validator(scene);
-    const ValidationReport report = validator.validate(result);
+    const ValidationReport report = validator.validate(result, StopCondition::predicate([&] { return until.terminated(); }));
+    if (report.stopped) {
+      result.path.segments.clear();
+      return fail(PlannerStatus::Aborted, "stopped before the path was validated: " + report.first.what);
+    }
     if (!report.valid) {
       result.solved = false;
       result.status = "invalid_path";

@@ -66,7 +66,16 @@ TEST(ManipulationPlanner, SolvesTheWallSceneWithAValidPath) {
                           "regrasps", "segments", "path_length", "seed", "alpha"})
     EXPECT_TRUE(r.stats.contains(key)) << key;
   PathValidator v(scene("wall"));
-  EXPECT_TRUE(v.validate(r).valid) << v.validate(r).first.describe();
+  const ValidationReport report = v.validate(r);
+  EXPECT_TRUE(report.valid) << report.first.describe();
+  EXPECT_FALSE(report.stopped);
+  // Stopped after 10 states: neither valid nor a violation of the path.
+  std::uint64_t polls = 0;
+  const ValidationReport cut = v.validate(r, StopCondition::predicate([&] { return ++polls > 10; }));
+  EXPECT_TRUE(cut.stopped);
+  EXPECT_FALSE(cut.valid);
+  EXPECT_EQ(cut.statesChecked, 10u);
+  EXPECT_LT(cut.statesChecked, report.statesChecked);
 }
 
 TEST(ManipulationPlanner, AlphaZeroStillSolves) {

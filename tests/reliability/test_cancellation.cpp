@@ -354,13 +354,16 @@ class AfterTheGraph : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(AfterTheGraph, CancelsWithinTheBound) {
   // The Wall scene solves in seconds: the query, the dichotomic transform, smoothing and
-  // validation are reached (certification too).
+  // validation are reached (certification too). From the transform on, a Stop returns no path:
+  // what is not validated is not returned.
   auto s = scene("wall");
   ManipulationPlanner planner(s, settingsOf(*s, 0.9));
   const Cancellation c = cancelDuring(planner, GetParam(), 0, 0.0);
   if (!c.reached) GTEST_SKIP() << "stage '" << GetParam() << "' not reached: " << c.result.status << " " << c.result.reason;
   EXPECT_LT(c.latency, kBound);
-  EXPECT_NE(c.result.status, "timeout") << c.result.reason;
+  EXPECT_EQ(c.result.status, "aborted") << c.result.reason;
+  EXPECT_FALSE(c.result.solved);
+  EXPECT_TRUE(c.result.path.segments.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Wall, AfterTheGraph, ::testing::Values("transform", "certification", "smoothing", "validation"),

@@ -6,6 +6,7 @@
 
 #include "regrasp/collision.h"
 #include "regrasp/manip/manipulation_path.h"
+#include "regrasp/stop.h"
 
 namespace regrasp {
 
@@ -19,6 +20,7 @@ struct Violation {
 
 struct ValidationReport {
   bool valid = true;
+  bool stopped = false;  // `stop` fired before every state was checked: not a verdict
   Violation first;
   std::uint64_t statesChecked = 0;
   double resolution = 0.0;  // m between checked states
@@ -31,7 +33,8 @@ class PathValidator {
 public:
   explicit PathValidator(std::shared_ptr<const Scene> scene);
   ~PathValidator();
-  ValidationReport validate(const PlanResult& result) const;
+  /// Polls `stop` at every checked state; a stopped report is neither valid nor a violation.
+  ValidationReport validate(const PlanResult& result, const StopCondition& stop = StopCondition()) const;
   static constexpr double kContinuityTolerance = 1e-6;  // rad / m between joined waypoints
   static constexpr double kObjectTolerance = 1e-5;      // m / rad on object poses at events
 
