@@ -1,4 +1,10 @@
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
 
 #include "regrasp/collision.h"
 #include "regrasp/motion.h"
@@ -59,6 +65,73 @@ TEST(Collision, ObjectStatesAreChecked) {
   s << 0.0;
   const Pose inTool = scene->grasps[0].eeInObject(s).inverse();
   EXPECT_TRUE(ctx.valid(scene->start.robot, ObjectState::grasped(inTool)));
+}
+
+TEST(Collision, SegmentDistanceMatchesDenseSampling) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3 p1 = point(), p2 = point();
+    Vec3 q1 = point(), q2 = point();
+    if (trial % 10 == 0) q1 = p1;                           // a point and a segment
+    if (trial % 10 == 1) q2 = p2 + (q1 - p1) * 0.7;          // parallel segments
+    if (trial % 10 == 2) q1 = p1, q2 = p2;                  // two points
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 400; ++i)
+      for (int j = 0; j <= 400; ++j)
+        sampled = std::min(sampled, (p1 + (q1 - p1) * (i / 400.0) - p2 - (q2 - p2) * (j / 400.0)).norm());
+    const double exact = std::sqrt(segmentDistanceSquared(p1, q1, p2, q2));
+    EXPECT_LE(exact, sampled + 1e-12) << "trial " << trial;
+    EXPECT_GE(exact, sampled - 0.01) << "trial " << trial;  // the grid is 1/400 of segments under 3.5 long
+  }
+}
+
+TEST(Collision, CapsuleCullingAgreesWithPlainFcl) {
+  // Every pair the context checks, checked again with FCL alone (no box, no capsule culling):
+  // the culling must never hide a contact, on random arm configurations and bar placements.
+  auto scene = cage();
+  CollisionWorld world(scene);
+  CollisionContext ctx(world);
+  const RobotModel& m = scene->robot;
+  KinematicsData kin(m);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto touches = [](const CollisionWorld::Body& a, const Pose& ta, const CollisionWorld::Body& b, const Pose& tb) {
+    fcl::CollisionObjectd oa(a.geometry, ta), ob(b.geometry, tb);
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    return fcl::collide(&oa, &ob, request, result) > 0;
+  };
+  int free = 0, colliding = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    VectorX q(m.dof());
+    for (int i = 0; i < m.dof(); ++i) {
+      const auto& v = m.variables()[i];
+      const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
+      q[i] = lo + (hi - lo) * u(rng);
+    }
+    const Pose bar = Eigen::Translation3d(-0.7 + 1.4 * u(rng), -0.7 + 1.4 * u(rng), 0.6 * u(rng)) *
+                     Eigen::AngleAxisd(kPi * u(rng), Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized());
+    forwardKinematics(m, scene->robotBase, q, kin);
+    std::vector<Pose> links;
+    for (const auto& b : world.linkBodies) links.push_back(kin.linkPoses[b.owner] * b.origin);
+    bool hit = false;
+    for (const auto& [i, j] : world.selfPairs) hit = hit || touches(world.linkBodies[i], links[i], world.linkBodies[j], links[j]);
+    for (const auto& [i, o] : world.envPairs)
+      hit = hit || touches(world.linkBodies[i], links[i], world.obstacleBodies[o], world.obstaclePoses[o]);
+    for (const auto& ob : world.objectBodies) {
+      for (std::size_t o = 0; o < world.obstacleBodies.size(); ++o)
+        hit = hit || touches(ob, bar * ob.origin, world.obstacleBodies[o], world.obstaclePoses[o]);
+      for (std::size_t i = 0; i < world.linkBodies.size(); ++i)
+        hit = hit || touches(ob, bar * ob.origin, world.linkBodies[i], links[i]);
+    }
+    EXPECT_EQ(ctx.valid(q, ObjectState::placed(bar)), !hit) << "trial " << trial << ": " << ctx.lastCollision();
+    (hit ? colliding : free) += 1;
+  }
+  EXPECT_GT(free, 300);
+  EXPECT_GT(colliding, 300);
+  EXPECT_GT(ctx.counters.capsuleCulled, 1000u);  // the culling is exercised, not bypassed
 }
 
 TEST(Motion, SegmentChecksAreFineEnough) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "regrasp/kinematics.h"
@@ -173,4 +174,37 @@ TEST(Kinematics, InverseOnASubsetKeepsTheOthersFixed) {
   const IkResult res = solveIk(m, Pose::Identity(), r, seed, d, rng);
   ASSERT_TRUE(res.ok());
   EXPECT_EQ(res.solutions[0].head<3>(), q.head<3>());
+}
+
+TEST(Kinematics, ForwardMatchesAngleAxisOnAnyJointAxis) {
+  // Axes along +-x, +-y, -z take forwardKinematics' two-column rotation; a skewed axis takes the
+  // general one. Both must agree with the plain product of origins and AngleAxis rotations.
+  const std::vector<Vec3> axes{Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 0, -1), Vec3(0.6, 0, 0.8), Vec3(-1, 0, 0), Vec3(0, 1, 0)};
+  std::string urdf = "<robot name='axes'><link name='l0'/>";
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    char joint[400];
+    std::snprintf(joint, sizeof(joint),
+                  "<link name='l%zu'/><joint name='j%zu' type='revolute'><parent link='l%zu'/><child link='l%zu'/>"
+                  "<origin xyz='0.1 %g 0.2' rpy='0.3 -0.2 %g'/><axis xyz='%g %g %g'/>"
+                  "<limit lower='-3' upper='3' effort='1' velocity='1'/></joint>",
+                  i + 1, i, i, i + 1, 0.05 * double(i), 0.1 * double(i), axes[i].x(), axes[i].y(), axes[i].z());
+    urdf += joint;
+  }
+  urdf += "</robot>";
+  const RobotModel m = RobotModel::fromUrdfString(urdf, "axes.urdf", {});
+  ASSERT_EQ(m.dof(), 6);
+  KinematicsData d(m);
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const VectorX q = randomConfig(m, rng);
+    forwardKinematics(m, Pose::Identity(), q, d);
+    Pose t = Pose::Identity();
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      const Joint& j = m.joints()[static_cast<std::size_t>(m.links()[i + 1].parentJoint)];
+      Pose r = Pose::Identity();
+      r.linear() = Eigen::AngleAxisd(q[j.firstVariable], j.axis).toRotationMatrix();
+      t = t * j.origin * r;
+      EXPECT_LT((d.linkPoses[i + 1].matrix() - t.matrix()).cwiseAbs().maxCoeff(), 1e-12) << "link " << i + 1;
+    }
+  }
 }

@@ -13,6 +13,7 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <set>
 #include <stdexcept>
@@ -161,7 +162,64 @@ Eigen::AlignedBox3d worldBox(const Pose& t, const Eigen::AlignedBox3d& local) {
   return {c - h, c + h};
 }
 
+// A capsule containing a geometry whose local bounds are `bounds`. A cylinder's is its own axis
+// and radius; a sphere's is itself; anything else's is the bounds' longest axis, with the
+// half-diagonal of the other two as radius (every point of the box is that close to the axis).
+CollisionWorld::Capsule boundingCapsule(const fcl::CollisionGeometry<double>& g, const Eigen::AlignedBox3d& bounds) {
+  CollisionWorld::Capsule c;
+  if (g.getNodeType() == fcl::GEOM_CYLINDER) {
+    const auto& cyl = static_cast<const fcl::Cylinderd&>(g);
+    c.a = Vec3(0.0, 0.0, -0.5 * cyl.lz);
+    c.b = Vec3(0.0, 0.0, 0.5 * cyl.lz);
+    c.radius = cyl.radius;
+    return c;
+  }
+  if (g.getNodeType() == fcl::GEOM_SPHERE) {
+    c.radius = static_cast<const fcl::Sphered&>(g).radius;
+    return c;
+  }
+  const Vec3 half = 0.5 * bounds.sizes();
+  int axis = 0;
+  half.maxCoeff(&axis);
+  Vec3 offset = Vec3::Zero();
+  offset[axis] = half[axis];
+  c.a = bounds.center() - offset;
+  c.b = bounds.center() + offset;
+  c.radius = std::hypot(half[(axis + 1) % 3], half[(axis + 2) % 3]);
+  return c;
+}
+
 }  // namespace
+
+double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
+  // Closest points of two segments (Ericson, Real-Time Collision Detection, §5.1.9), with the
+  // degenerate (point) cases folded in.
+  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kEps = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= kEps && e <= kEps) return r.squaredNorm();
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > kEps * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
+}
 
 CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
   const Scene& s = *scene_;
@@ -202,6 +260,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   }
   for (const auto& g : s.object.geometries)
     objectBodies.push_back({makeGeometry(g.shape), g.origin, g.shape.localBounds(), -1});
+  for (auto* bodies : {&linkBodies, &obstacleBodies, &objectBodies})
+    for (Body& b : *bodies) b.capsule = boundingCapsule(*b.geometry, b.bounds);
 
   // Self pairs: skip adjacent links, declared pairs, and links rigidly fixed to one another
   // (moved by exactly the same variables: their relative pose never changes).
@@ -278,6 +338,20 @@ bool CollisionContext::collide(int kindA, int a, int kindB, int b) {
   auto object = [&](int kind, int i) -> fcl::CollisionObjectd* {
     return kind == kLink ? linkObjects_[i].get() : kind == kObstacle ? obstacleObjects_[i].get() : objectObjects_[i].get();
   };
+  // Most pairs whose world boxes overlap are still apart; their bounding capsules say so for a
+  // few dozen flops, where FCL runs GJK/MPR on them (cylinder pairs have no closed form there).
+  auto body = [&](int kind, int i) -> const CollisionWorld::Body& {
+    return kind == kLink ? world_.linkBodies[i] : kind == kObstacle ? world_.obstacleBodies[i] : world_.objectBodies[i];
+  };
+  const CollisionWorld::Capsule& ca = body(kindA, a).capsule;
+  const CollisionWorld::Capsule& cb = body(kindB, b).capsule;
+  const fcl::Transform3d& ta = object(kindA, a)->getTransform();
+  const fcl::Transform3d& tb = object(kindB, b)->getTransform();
+  const double reach = ca.radius + cb.radius;
+  if (segmentDistanceSquared(ta * ca.a, ta * ca.b, tb * cb.a, tb * cb.b) > reach * reach) {
+    ++counters.capsuleCulled;
+    return false;
+  }
   ++counters.narrowPhase;
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;

@@ -1,5 +1,6 @@
 #include "regrasp/kinematics.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <tuple>
 
@@ -19,6 +20,13 @@ double jointValue(const RobotModel& model, const VectorX& q, int ji, int depth =
     return j.mimicMultiplier * jointValue(model, q, j.mimicJoint, depth + 1) + j.mimicOffset;
   }
   return j.variableCount == 1 ? q[j.firstVariable] : 0.0;
+}
+
+// k when `axis` is +-e_k exactly (URDF axes nearly always are), else -1.
+int principalAxis(const Vec3& axis) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(axis[k]) == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) return k;
+  return -1;
 }
 
 Mat3 planarFrame(const Joint& j) { return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix(); }
@@ -60,8 +68,30 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
                              ? 0.0
                              : jointValue(model, q, static_cast<int>(ji));
     data.jointValues[static_cast<Eigen::Index>(ji)] = value;
-    data.jointFrames[ji] = data.linkPoses[j.parentLink] * j.origin;
-    data.linkPoses[j.childLink] = data.jointFrames[ji] * jointMotion(j, q, value);
+    const Pose& frame = data.jointFrames[ji] = data.linkPoses[j.parentLink] * j.origin;
+    Pose& child = data.linkPoses[j.childLink];
+    // FK runs for every collision check: the common joints skip the general pose product.
+    switch (j.type) {
+      case JointType::Fixed: child = frame; break;
+      case JointType::Revolute:
+      case JointType::Continuous: {
+        child.translation() = frame.translation();
+        const int k = principalAxis(j.axis);
+        if (k < 0) {
+          child.linear().noalias() = frame.linear() * Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
+          break;
+        }
+        // A rotation about a frame axis mixes only the other two columns.
+        const double angle = j.axis[k] > 0.0 ? value : -value;
+        const double c = std::cos(angle), sn = std::sin(angle);
+        const int u = (k + 1) % 3, v = (k + 2) % 3;
+        child.linear().col(k) = frame.linear().col(k);
+        child.linear().col(u) = c * frame.linear().col(u) + sn * frame.linear().col(v);
+        child.linear().col(v) = c * frame.linear().col(v) - sn * frame.linear().col(u);
+        break;
+      }
+      default: child = frame * jointMotion(j, q, value); break;
+    }
   }
 }
 

@@ -34,11 +34,17 @@ public:
   const Scene& scene() const { return *scene_; }
   std::shared_ptr<const Scene> scenePtr() const { return scene_; }
 
+  /// A capsule (segment a-b swept by a ball) containing a geometry, in the geometry's frame.
+  struct Capsule {
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+    double radius = 0.0;
+  };
   struct Body {  // one geometry of a link, obstacle or the object
     std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
     Pose origin;                  // in its owner's frame
     Eigen::AlignedBox3d bounds;   // local, in the geometry's own frame
     int owner = -1;               // link index, obstacle index, or -1 for the object
+    Capsule capsule = {};         // contains the geometry: disjoint capsules, no contact
   };
   std::vector<Body> linkBodies, obstacleBodies, objectBodies;
   std::vector<Pose> obstaclePoses;          // world pose of each obstacle body
@@ -56,8 +62,12 @@ private:
 /// Counters of one context (the paper's "collision checks" statistic is `checks`).
 struct CollisionCounters {
   std::uint64_t checks = 0;        // configuration validity checks
-  std::uint64_t narrowPhase = 0;   // fcl::collide calls after AABB culling
+  std::uint64_t narrowPhase = 0;   // fcl::collide calls after AABB and capsule culling
+  std::uint64_t capsuleCulled = 0; // pairs whose boxes overlap but bounding capsules do not
 };
+
+/// Squared distance between segments p1-q1 and p2-q2 (either may be a point).
+double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2);
 
 /// Per-thread mutable collision state: FCL objects, kinematic buffers, counters.
 class CollisionContext {
