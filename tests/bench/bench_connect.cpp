@@ -27,7 +27,11 @@ struct ConnectCage {
     ConnectionQuerySampler sampler(world, scene->planner, 1);
     for (int i = 0; queries.size() < 40 && i < 400; ++i) {
       auto d = i % 2 ? sampler.transfer(ctx) : sampler.transit(ctx);
-      if (d) queries.push_back(std::move(*d));
+      if (!d) continue;
+      // As in `regrasp bench-connect`: RRT-Connect has no pass at the validator's resolution, so
+      // the labelled planner's is off here too.
+      d->query.validatorResolution = false;
+      queries.push_back(std::move(*d));
     }
     if (queries.size() < 40) throw std::runtime_error("bench: too few Cage queries");
     planner = std::make_unique<ConnectionPlanner>(world, scene->planner, 1);
