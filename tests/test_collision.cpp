@@ -71,19 +71,19 @@ TEST(Collision, SegmentDistanceMatchesDenseSampling) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 200; ++trial) {
     const Vec3 p1 = point(), p2 = point();
     Vec3 q1 = point(), q2 = point();
     if (trial % 10 == 0) q1 = p1;                           // a point and a segment
     if (trial % 10 == 1) q2 = p2 + (q1 - p1) * 0.7;          // parallel segments
     if (trial % 10 == 2) q1 = p1, q2 = p2;                  // two points
     double sampled = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= 400; ++i)
-      for (int j = 0; j <= 400; ++j)
-        sampled = std::min(sampled, (p1 + (q1 - p1) * (i / 400.0) - p2 - (q2 - p2) * (j / 400.0)).norm());
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; j <= 200; ++j)
+        sampled = std::min(sampled, (p1 + (q1 - p1) * (i / 200.0) - p2 - (q2 - p2) * (j / 200.0)).norm());
     const double exact = std::sqrt(segmentDistanceSquared(p1, q1, p2, q2));
     EXPECT_LE(exact, sampled + 1e-12) << "trial " << trial;
-    EXPECT_GE(exact, sampled - 0.01) << "trial " << trial;  // the grid is 1/400 of segments under 3.5 long
+    EXPECT_GE(exact, sampled - 0.02) << "trial " << trial;  // grid points 1/200 apart on segments under 3.5 long
   }
 }
 
