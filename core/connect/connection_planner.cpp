@@ -439,11 +439,7 @@ struct ConnectionPlanner::Impl {
   /// every piece of a returned path is re-checked there (issue 4: returned paths are valid at the
   /// validator's resolution). Only the solution's pieces pay for it, not the refuted ones.
   bool fine(const VectorX& a, const VectorX& b) {
-    if (!query->validatorResolution) return true;
-    SegmentCheck check;
-    check.step = kValidationResolution * settings.stepSize;
-    check.scope = CheckScope::Full;
-    return segmentValid(*ctx, motion, a, b, query->object, check);
+    return !query->validatorResolution || segmentValidForValidator(*ctx, motion, a, b, query->object, settings.stepSize);
   }
   bool fine(const std::vector<VectorX>& path) {
     for (std::size_t i = 1; i < path.size(); ++i)

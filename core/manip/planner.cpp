@@ -113,11 +113,9 @@ struct ManipulationPlanner::Impl {
   }
 
   bool straight(const VectorX& a, const VectorX& b, const ObjectState& object) {
-    SegmentCheck check;
     // The validator's resolution: a motion accepted here passes its checks too (a hand entering
     // a passage can graze its edge between two states step_size apart).
-    check.step = kValidationResolution * settings.stepSize;
-    return segmentValid(ctx, metric, a, b, object, check);
+    return segmentValidForValidator(ctx, metric, a, b, object, settings.stepSize);
   }
 
   // A motion a -> b with the object fixed by `object`; straight line first, then the
@@ -874,7 +872,13 @@ struct ManipulationPlanner::Impl {
       expandOnce();
     }
     if (untilSolvable && queryConnected()) return PlannerStatus::Solved;
-    return stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout;
+    return stoppedOr(PlannerStatus::Timeout);
+  }
+
+  /// Aborted after terminate(), Timeout when the time limit fired, else `otherwise`.
+  PlannerStatus stoppedOr(PlannerStatus otherwise) const {
+    if (stop.terminated()) return PlannerStatus::Aborted;
+    return stop() ? PlannerStatus::Timeout : otherwise;
   }
 
   PlanResult solve(const StopCondition& outer) {
@@ -913,7 +917,7 @@ struct ManipulationPlanner::Impl {
     stage("transform");
     for (const auto& [eid, forward] : route->edges) {
       if (!edgeSegments(graph.edges()[eid], forward, segs))
-        return fail(stop() ? (stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout) : PlannerStatus::TransformFailed,
+        return fail(stoppedOr(PlannerStatus::TransformFailed),
                     "dichotomic transform of Type1 edge " + std::to_string(eid) + " did not converge within depth " +
                         std::to_string(kMaxDichotomyDepth));
     }
@@ -924,7 +928,7 @@ struct ManipulationPlanner::Impl {
     mergeSegments(segs);
     stage("certification");
     if (auto why = certify(segs))
-      return fail(stop() ? (stop.terminated() ? PlannerStatus::Aborted : PlannerStatus::Timeout) : PlannerStatus::TransformFailed, *why);
+      return fail(stoppedOr(PlannerStatus::TransformFailed), *why);
     const int rawSegments = static_cast<int>(segs.size());
     stage("smoothing");
     // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of

@@ -46,6 +46,16 @@ struct SegmentCheck {
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a,
                   const VectorX& b, const ObjectState& object, const SegmentCheck& check);
 
+/// The motion a -> b checked as the path validator checks it (Full scope, kValidationResolution
+/// of `stepSize`): what planners return must pass this.
+inline bool segmentValidForValidator(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a,
+                                     const VectorX& b, const ObjectState& object, double stepSize) {
+  SegmentCheck check;
+  check.step = kValidationResolution * stepSize;
+  check.scope = CheckScope::Full;
+  return segmentValid(ctx, metric, a, b, object, check);
+}
+
 /// Validity of one state under a scope. Counts one check.
 bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& object, CheckScope scope);
 
