@@ -6,6 +6,11 @@ robot:
   base: {xyz: [0, 0, 0]}
   end_effector: tcp
   gripper_links: [left_finger, right_finger]
+  # The upper arm's shoulder housing turns about its own axis 4 mm above the base, and the rest
+  # of the upper arm stays above the shoulder with these limits: the pair never collides, but its
+  # boxes and capsules always overlap (one FCL call per check) and its 4 mm gap would cap every
+  # certificate (docs/architecture.md).
+  disable_collisions: [[base_link, upper_arm_link]]
   # Elbow and wrist on one side: one IK branch for grasps from above, so CG∩CP is not cut
   # into one sheet per branch.
   joint_limits:

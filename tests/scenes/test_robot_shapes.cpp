@@ -156,7 +156,7 @@ TEST(DisablePairs, WritesAnSrdfTheSceneLoadsAndIsDeterministic) {
   auto withSrdf = loadScene(writeTemp("dp_srdf.yaml", withRobotKey(cageText(), "  srdf: " + srdf1 + "\n")));
   std::size_t count = 0;
   for (auto p = xml.find("<disable_collisions"); p != std::string::npos; p = xml.find("<disable_collisions", p + 1)) ++count;
-  EXPECT_EQ(withSrdf->disabledPairs.size(), count);
+  EXPECT_EQ(withSrdf->disabledPairs.size(), count + loadScene(scene)->disabledPairs.size());  // and the scene's own
   CollisionWorld world(withSrdf);
   for (const auto& [i, j] : world.selfPairs) {
     const int a = std::min(world.linkBodies[i].owner, world.linkBodies[j].owner);
