@@ -22,6 +22,7 @@ regrasp_test(test_foundation
   test_kinematics.cpp
   test_scene.cpp
   test_collision.cpp
+  test_certificates.cpp
   test_cli_info.cpp
 )
 include(${CMAKE_CURRENT_SOURCE_DIR}/cgcp.cmake)

@@ -148,11 +148,14 @@ TEST(Motion, SegmentChecksAreFineEnough) {
   const double moved = (ka.linkPoses[scene->endEffector].translation() - kb.linkPoses[scene->endEffector].translation()).norm();
   EXPECT_GE(metric.displacementBound(a, b, false), moved);
   EXPECT_GE(metric.displacementBound(a, b, true), metric.displacementBound(a, b, false));
-  const auto before = ctx.counters.checks;
+  const auto before = ctx.counters.checks, certifiedBefore = ctx.counters.certifiedStates;
   SegmentCheck check;
   check.step = 0.01;
   EXPECT_TRUE(segmentValid(ctx, metric, a, b, ObjectState::absent(), check));
-  EXPECT_EQ(ctx.counters.checks - before, static_cast<std::uint64_t>(metric.steps(a, b, 0.01, false) - 1));
+  // Every interior state is checked or proven free by a certificate; in the open most are proven.
+  const auto checked = ctx.counters.checks - before, proven = ctx.counters.certifiedStates - certifiedBefore;
+  EXPECT_EQ(checked + proven, static_cast<std::uint64_t>(metric.steps(a, b, 0.01, false) - 1));
+  EXPECT_GT(proven, checked);
   // Swinging down into the floor is rejected.
   VectorX c = a;
   c[1] += 2.2;

@@ -53,21 +53,6 @@ VectorX roadmapWeights(const MotionMetric& motion) {
   return w;
 }
 
-/// Interior state indices of an n-step segment in segmentValid's bisection order.
-std::vector<int> bisectionOrder(int n) {
-  std::vector<int> order;
-  std::vector<std::pair<int, int>> intervals{{0, n}};
-  for (std::size_t k = 0; k < intervals.size(); ++k) {
-    const auto [lo, hi] = intervals[k];
-    if (hi - lo < 2) continue;
-    const int mid = (lo + hi) / 2;
-    order.push_back(mid);
-    intervals.emplace_back(lo, mid);
-    intervals.emplace_back(mid, hi);
-  }
-  return order;
-}
-
 }  // namespace
 
 struct ConnectionPlanner::Impl {
@@ -108,9 +93,8 @@ struct ConnectionPlanner::Impl {
   std::vector<EdgeLabel> edgeLabel;
   /// Bisection progress of an edge whose label is still being established.
   struct Progress {
-    std::vector<int> order;  // interior state indices, bisection order
-    std::size_t next = 0;    // states order[0, next) passed
-    int steps = 0;
+    BisectionWalk walk{1};  // the interior states segmentValid would visit
+    VectorX step;           // |dq| of one of its sub-steps
     CheckScope scope = CheckScope::ObjectOnly;
   };
   std::vector<Progress> progress;  // by edge, for edges in edgeLabel that started checking
@@ -242,10 +226,7 @@ struct ConnectionPlanner::Impl {
       return kBlockedFactor * n + kRepairChecks;
     if (l == EdgeLabel::Free) return kTraversal * n;
     double left = n;  // states still to check
-    if (progressOf[e] >= 0) {
-      const Progress& p = progress[progressOf[e]];
-      left = static_cast<double>(p.order.size() - p.next);
-    }
+    if (progressOf[e] >= 0) left = progress[progressOf[e]].walk.unknown();
     return kTraversal * n + price(e) * left;
   }
   /// Admissible A* heuristic: kTraversal per state of the fewest states any path to the goal
@@ -366,8 +347,9 @@ struct ConnectionPlanner::Impl {
       // Carrying states of an edge no transfer has checked yet: the robot's pairs too.
       p.scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
-    p.steps = segmentSteps(motion, qa, qb, object, settings.stepSize);
-    p.order = bisectionOrder(p.steps);
+    const int n = segmentSteps(motion, qa, qb, object, settings.stepSize);
+    p.walk = BisectionWalk(n);
+    p.step = subStep(world.scene().robot, qa, qb, n);
     progressOf[e] = static_cast<int>(progress.size());
     progress.push_back(std::move(p));
   }
@@ -379,15 +361,18 @@ struct ConnectionPlanner::Impl {
     const VectorX &qa = vertex(a), &qb = vertex(b);
     const RobotModel& model = world.scene().robot;
     const bool settlesCarry = carrying(e) && p.scope == CheckScope::Full;
-    for (std::size_t k = 0; k < count && p.next < p.order.size(); ++k, ++p.next) {
-      const VectorX q = model.interpolate(qa, qb, static_cast<double>(p.order[p.next]) / p.steps);
-      if (!stateValid(*ctx, q, query->object, p.scope)) {
+    int index = 0;
+    double cap = 0.0, proven = 0.0;
+    for (std::size_t k = 0; k < count && p.walk.next(index, cap); ++k) {
+      const VectorX q = model.interpolate(qa, qb, static_cast<double>(index) / p.walk.steps());
+      if (!ctx->certifiedValid(q, query->object, p.scope, p.step, cap, proven)) {
         // Blocked by the object, or by the robot alone (then for every later transfer too).
         if (settlesCarry && !ctx->robotValid(q)) roadmap.setCarry(e, StaticRoadmap::Carry::Invalid);
         return settle(e, false);
       }
+      ctx->counters.certifiedStates += p.walk.certify(index, proven);
     }
-    if (p.next == p.order.size()) {
+    if (p.walk.unknown() == 0) {
       if (settlesCarry) roadmap.setCarry(e, StaticRoadmap::Carry::Valid);
       settle(e, true);
     }

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -188,24 +189,36 @@ namespace {
 // same way, possibly in another order) can never make a culled pair touch.
 constexpr double kSweepMargin = 1e-6;
 
-/// Bisection over the interior states of a -> b with n sub-steps (the states segmentValid
-/// visits), robot-only; extends `sweep` by the link-body AABBs of each state.
-bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n, std::vector<Eigen::AlignedBox3d>& sweep) {
-  const RobotModel& model = ctx.scene().robot;
+/// The interior states of a -> b with n sub-steps, robot-only, as segmentValid walks them;
+/// extends `sweep` by the link-body AABBs of each state (of those proven free without a check
+/// too, from forward kinematics alone, so the sweep is the same as if all were checked).
+bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int n,
+                 std::vector<Eigen::AlignedBox3d>& sweep) {
+  const Scene& scene = ctx.scene();
+  const RobotModel& model = scene.robot;
   const CollisionWorld& world = ctx.world();
-  std::vector<std::pair<int, int>> intervals{{0, n}};
-  for (std::size_t k = 0; k < intervals.size(); ++k) {
-    const auto [lo, hi] = intervals[k];
-    if (hi - lo < 2) continue;
-    const int mid = (lo + hi) / 2;
-    intervals.emplace_back(lo, mid);
-    intervals.emplace_back(mid, hi);
-    if (!ctx.robotValid(model.interpolate(a, b, static_cast<double>(mid) / n))) return false;
-    const KinematicsData& kin = ctx.kinematics();
+  auto extend = [&](const KinematicsData& kin) {
     for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
       const auto& body = world.linkBodies[i];
       sweep[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
     }
+  };
+  BisectionWalk walk(n);
+  const VectorX step = subStep(model, a, b, n);
+  int index = 0;
+  double cap = 0.0, proven = 0.0;
+  while (walk.next(index, cap)) {
+    const VectorX q = model.interpolate(a, b, static_cast<double>(index) / n);
+    if (!ctx.certifiedValid(q, ObjectState::absent(), CheckScope::RobotOnly, step, cap, proven)) return false;
+    ctx.counters.certifiedStates += walk.certify(index, proven);
+    extend(ctx.kinematics());
+  }
+  std::optional<KinematicsData> kin;
+  for (int j = 1; j < n; ++j) {
+    if (!walk.certified(j)) continue;
+    if (!kin) kin.emplace(model);
+    forwardKinematics(model, scene.robotBase, model.interpolate(a, b, static_cast<double>(j) / n), *kin);
+    extend(*kin);
   }
   return true;
 }

@@ -36,8 +36,9 @@ constexpr int kMidBranches = 1;            // IK branches of an intermediate nod
 constexpr int kAnchorDraws = 40;           // grasp (or placement) draws per query state (most miss a passage)
 constexpr int kAnchorsPerState = 4;        // anchors kept per query state
 constexpr int kMaxDichotomyDepth = 12;     // 4096 pieces per Type1 edge at most
-// Budget of one transit / transfer query while expanding: settings.queryChecks collision checks,
-// counted in checks, not seconds, so that the same seed gives the same graph on any machine,
+// Budget of one transit / transfer query while expanding: settings.queryChecks motion states,
+// checked or proven free by a certificate (so certificates make a query cheaper, not longer),
+// counted in states, not seconds, so that the same seed gives the same graph on any machine,
 // loaded or not (docs/reliability.md, determinism). The clock budget is a safety net only.
 constexpr double kQueryBudget = 5.0;
 constexpr int kQueryRrtIterations = 400;   // RRT-Connect iterations per repair while expanding
@@ -134,8 +135,11 @@ struct ManipulationPlanner::Impl {
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;
+    const std::uint64_t statesBefore = ctx.counters.checks + ctx.counters.certifiedStates;
     const std::uint64_t budget = static_cast<std::uint64_t>(settings.queryChecks) * (certifying ? kCertifyBudget : 1);
-    const StopCondition queryStop = stop || StopCondition::predicate([&] { return ctx.counters.checks - checksBefore >= budget; });
+    const StopCondition queryStop = stop || StopCondition::predicate([&] {
+      return ctx.counters.checks + ctx.counters.certifiedStates - statesBefore >= budget;
+    });
     ConnectionResult r = connection.plan(q, ctx, queryStop);
     connectionTime += sw.seconds();
     if (!r.solved()) {
@@ -759,7 +763,7 @@ struct ManipulationPlanner::Impl {
         auto m = motion(seg.waypoints[w - 1], seg.waypoints[w], object, false);
         if (!m) return done("segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
                             ": not valid at the validator's resolution and not re-planned there within " +
-                            std::to_string(kCertifyBudget * settings.queryChecks) + " checks");
+                            std::to_string(kCertifyBudget * settings.queryChecks) + " motion states");
         out.insert(out.end(), m->begin() + 1, m->end());
       }
       seg.waypoints = std::move(out);
@@ -967,6 +971,8 @@ struct ManipulationPlanner::Impl {
     j["cgcp_time_s"] = cgcpTime;
     j["connection_time_s"] = connectionTime;
     j["collision_checks"] = ctx.counters.checks;
+    j["certified_states"] = ctx.counters.certifiedStates;
+    j["distance_queries"] = ctx.counters.distanceQueries;
     j["local_cgcp_paths"] = type1.pathsTested();
     j["transit_transfer_paths"] = transitTransferPaths;
     j["dynamic_updates"] = cs.dynamicUpdates;

@@ -7,6 +7,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -15,6 +16,8 @@ extern "C" {
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <limits>
+#include <tuple>
 #include <set>
 #include <stdexcept>
 
@@ -189,6 +192,76 @@ CollisionWorld::Capsule boundingCapsule(const fcl::CollisionGeometry<double>& g,
   return c;
 }
 
+// Farthest point of a box (placed at `origin` in some frame) from that frame's origin.
+double pointsReach(const Pose& origin, const Eigen::AlignedBox3d& bounds) {
+  double r = 0.0;
+  for (int c = 0; c < 8; ++c) r = std::max(r, (origin * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
+  return r;
+}
+
+// Joints from a link up to the root (none for link -1, the world).
+std::vector<int> jointsAbove(const RobotModel& m, int link) {
+  std::vector<int> out;
+  for (int l = link; l >= 0 && m.links()[l].parentJoint >= 0; l = m.joints()[m.links()[l].parentJoint].parentLink)
+    out.push_back(m.links()[l].parentJoint);
+  return out;
+}
+
+// Adds to `arms` how far points within `reach` of link's frame can move per unit of each
+// variable, for the joints of its chain not in `skip` (triangle inequality along the chain:
+// a joint turns them about its centre, which is at most the sum of the offsets below it away).
+void addChainArms(const RobotModel& m, int link, double reach, const std::vector<int>& skip, VectorX& arms) {
+  double offset = 0.0;  // from the current joint's centre to the link's frame origin
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int ji : jointsAbove(m, link)) {
+    const Joint& j = m.joints()[ji];
+    const bool counted = std::find(skip.begin(), skip.end(), ji) == skip.end();
+    int var = j.firstVariable;
+    double scale = 1.0;
+    if (j.mimicJoint >= 0) {
+      std::tie(var, scale) = m.mimicSource(ji);
+      scale = std::abs(scale);
+    }
+    auto travel = [&](int v) {
+      const Variable& x = m.variables()[static_cast<std::size_t>(v)];
+      return std::max(std::abs(x.lower), std::abs(x.upper));
+    };
+    if (counted && var >= 0) {
+      switch (j.type) {
+        case JointType::Fixed: break;
+        case JointType::Revolute:
+        case JointType::Continuous: arms[var] += scale * (offset + reach); break;
+        case JointType::Prismatic: arms[var] += scale; break;
+        case JointType::Planar:
+          arms[var] += 1.0;
+          arms[var + 1] += 1.0;
+          arms[var + 2] += offset + reach;
+          break;
+        case JointType::Floating:
+          for (int k = 0; k < 3; ++k) arms[var + k] += 1.0;
+          for (int k = 3; k < 6; ++k) arms[var + k] += offset + reach;
+          break;
+      }
+    }
+    // The joint's own travel moves the link's frame away from the centres above it.
+    double moved = 0.0;
+    if (j.type == JointType::Prismatic) moved = var >= 0 ? scale * travel(var) : inf;
+    if (j.type == JointType::Planar) moved = std::hypot(travel(j.firstVariable), travel(j.firstVariable + 1));
+    if (j.type == JointType::Floating) moved = Vec3(travel(j.firstVariable), travel(j.firstVariable + 1), travel(j.firstVariable + 2)).norm();
+    offset += j.origin.translation().norm() + moved;
+  }
+}
+
+// Arms of the relative motion of points within ra of link la and within rb of link lb (-1: the
+// world): their gap does not depend on the joints above both.
+VectorX relativeArms(const RobotModel& m, int la, double ra, int lb, double rb) {
+  VectorX arms = VectorX::Zero(m.dof());
+  const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
+  addChainArms(m, la, ra, b, arms);
+  if (lb >= 0) addChainArms(m, lb, rb, a, arms);
+  return arms;
+}
+
 }  // namespace
 
 double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
@@ -283,15 +356,50 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   std::stable_sort(pairs.begin(), pairs.end());
   for (const auto& [c, i, j] : pairs) selfPairs.emplace_back(i, j);
 
+  std::vector<double> reach;
+  for (const Body& b : linkBodies) reach.push_back(pointsReach(b.origin, b.bounds));
+  for (const Body& b : objectBodies) objectBodyReach.push_back(pointsReach(b.origin, b.bounds));
+  const int tool = s.endEffector;
+  for (std::size_t i = 0; i < linkBodies.size(); ++i) {
+    const int link = linkBodies[i].owner;
+    bodyArms.push_back(relativeArms(m, link, reach[i], -1, 0.0));
+    heldBase.push_back(relativeArms(m, tool, 0.0, link, reach[i]));
+    heldRot.push_back(relativeArms(m, tool, 1.0, link, reach[i]) - heldBase.back());
+  }
+  for (const auto& [i, j] : selfPairs)
+    selfArms.push_back(relativeArms(m, linkBodies[i].owner, reach[i], linkBodies[j].owner, reach[j]));
+  heldWorldBase = relativeArms(m, tool, 0.0, -1, 0.0);
+  heldWorldRot = relativeArms(m, tool, 1.0, -1, 0.0) - heldWorldBase;
+
   // Links that no variable moves keep one pose: check them against the obstacles once, here.
   // A fixed base resting on the floor is common; such a contact is reported, not fatal.
   KinematicsData kin(m);
   forwardKinematics(m, s.robotBase, VectorX::Zero(m.dof()), kin);
+  // A link moved by a planar joint about the world vertical alone keeps the height of every
+  // point: against an obstacle wholly above or below it, it never collides (a mobile base over
+  // the floor). Dropping those pairs changes no verdict, and spares certificates a gap that
+  // never closes.
+  auto keepsHeight = [&](int link) {
+    bool planar = false;
+    for (int ji : jointsAbove(m, link)) {
+      const Joint& j = m.joints()[ji];
+      if (j.type == JointType::Fixed) continue;
+      if (j.type != JointType::Planar || planar) return false;
+      planar = true;
+      const Vec3 normal = (kin.linkPoses[j.parentLink] * j.origin).linear() * j.axis.normalized();
+      if (std::abs(normal.z()) < 1.0 - 1e-9) return false;
+    }
+    return planar;
+  };
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
     const int link = linkBodies[i].owner;
     bool moves = false;
     for (int v = 0; v < m.dof() && !moves; ++v) moves = m.linkMovesWith(link, v);
+    const bool level = moves && keepsHeight(link);
+    const Eigen::AlignedBox3d box = worldBox(kin.linkPoses[link] * linkBodies[i].origin, linkBodies[i].bounds);
     for (std::size_t o = 0; o < obstacleBodies.size(); ++o) {
+      if (level && (box.max().z() < obstacleWorldBounds[o].min().z() || box.min().z() > obstacleWorldBounds[o].max().z()))
+        continue;
       if (moves) {
         envPairs.emplace_back(static_cast<int>(i), static_cast<int>(o));
         continue;
@@ -319,6 +427,7 @@ CollisionContext::CollisionContext(const CollisionWorld& world) : world_(world),
   for (const auto& b : world.objectBodies) objectObjects_.push_back(std::make_unique<fcl::CollisionObjectd>(b.geometry));
   linkWorldBounds_.resize(world.linkBodies.size());
   objectWorldBounds_.resize(world.objectBodies.size());
+  bodyShrink_.resize(world.linkBodies.size());
 }
 
 CollisionContext::~CollisionContext() = default;
@@ -334,7 +443,30 @@ void CollisionContext::updateRobot(const VectorX& q) {
   }
 }
 
-bool CollisionContext::collide(int kindA, int a, int kindB, int b) {
+namespace {
+
+// Squared distance between two boxes: its root bounds the distance of anything they contain.
+double boxGapSquared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  return (b.min() - a.max()).cwiseMax(a.min() - b.max()).cwiseMax(0.0).squaredNorm();
+}
+
+// fcl::distance's GJK stops within its tolerance above the true distance: a certificate takes
+// this much off what it reports.
+constexpr double kDistanceSlack = 1e-5;
+
+}  // namespace
+
+bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
+                                const Eigen::AlignedBox3d& boxB, double shrink) {
+  const double need = shrink * steps_;  // a gap this large cannot lower the certificate
+  const bool overlap = boxA.intersects(boxB);
+  if (!overlap && need <= 0.0) return true;
+  double gap = 0.0;
+  if (!overlap) {
+    const double gap2 = boxGapSquared(boxA, boxB);
+    if (gap2 >= need * need) return true;
+    gap = std::sqrt(gap2);
+  }
   auto object = [&](int kind, int i) -> fcl::CollisionObjectd* {
     return kind == kLink ? linkObjects_[i].get() : kind == kObstacle ? obstacleObjects_[i].get() : objectObjects_[i].get();
   };
@@ -348,30 +480,39 @@ bool CollisionContext::collide(int kindA, int a, int kindB, int b) {
   const fcl::Transform3d& ta = object(kindA, a)->getTransform();
   const fcl::Transform3d& tb = object(kindB, b)->getTransform();
   const double reach = ca.radius + cb.radius;
-  if (segmentDistanceSquared(ta * ca.a, ta * ca.b, tb * cb.a, tb * cb.b) > reach * reach) {
-    ++counters.capsuleCulled;
-    return false;
+  const double d2 = segmentDistanceSquared(ta * ca.a, ta * ca.b, tb * cb.a, tb * cb.b);
+  if (d2 > reach * reach) {
+    if (overlap) ++counters.capsuleCulled;
+    gap = std::max(gap, std::sqrt(d2) - reach);
+  } else if (overlap) {
+    ++counters.narrowPhase;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(object(kindA, a), object(kindB, b), request, result);
+    if (result.isCollision()) {
+      const Scene& s = world_.scene();
+      auto name = [&](int kind, int i) -> std::string {
+        if (kind == kLink) return "link " + s.robot.links()[world_.linkBodies[i].owner].name;
+        if (kind == kObstacle) return "obstacle " + s.obstacles[world_.obstacleBodies[i].owner].name;
+        return "object " + s.object.name;
+      };
+      lastCollision_ = name(kindA, a) + " vs " + name(kindB, b);
+      return false;
+    }
   }
-  ++counters.narrowPhase;
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(object(kindA, a), object(kindB, b), request, result);
-  if (!result.isCollision()) return false;
-  const Scene& s = world_.scene();
-  auto name = [&](int kind, int i) -> std::string {
-    if (kind == kLink) return "link " + s.robot.links()[world_.linkBodies[i].owner].name;
-    if (kind == kObstacle) return "obstacle " + s.obstacles[world_.obstacleBodies[i].owner].name;
-    return "object " + s.object.name;
-  };
-  lastCollision_ = name(kindA, a) + " vs " + name(kindB, b);
+  if (gap < need) pending_.push_back({object(kindA, a), object(kindB, b), shrink, gap});
   return true;
 }
 
 bool CollisionContext::robotPairsFree() {
+  for (std::size_t i = 0; i < bodyShrink_.size(); ++i) bodyShrink_[i] = shrink(world_.bodyArms[i]);
   for (const auto& [i, o] : world_.envPairs)
-    if (linkWorldBounds_[i].intersects(world_.obstacleWorldBounds[o]) && collide(kLink, i, kObstacle, o)) return false;
-  for (const auto& [i, j] : world_.selfPairs)
-    if (linkWorldBounds_[i].intersects(linkWorldBounds_[j]) && collide(kLink, i, kLink, j)) return false;
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i]))
+      return false;
+  for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
+    const auto [i, j] = world_.selfPairs[p];
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]))) return false;
+  }
   return true;
 }
 
@@ -386,14 +527,25 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     objectWorldBounds_[k] = worldBox(t, world_.objectBodies[k].bounds);
   }
   const bool grasped = object.kind == ObjectState::Kind::Grasped;
+  // A resting object never moves; a held one moves with the end effector, its points at most
+  // `reach` from its frame.
+  double reach = 0.0;
+  if (grasped && steps_ > 0.0) {
+    const double offset = (world_.scene().tool * object.pose).translation().norm();
+    for (double r : world_.objectBodyReach) reach = std::max(reach, offset + r);
+  }
+  const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
+  for (std::size_t i = 0; i < bodyShrink_.size(); ++i)
+    bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);
     for (std::size_t o = 0; o < obstacleObjects_.size(); ++o)
-      if (objectWorldBounds_[k].intersects(world_.obstacleWorldBounds[o]) && collide(kObject, kk, kObstacle, static_cast<int>(o)))
+      if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, static_cast<int>(o), world_.obstacleWorldBounds[o],
+                    toStatic))
         return false;
     for (std::size_t i = 0; i < linkObjects_.size(); ++i) {
       if (grasped && world_.gripperBody[i]) continue;  // the fingers hold the object
-      if (objectWorldBounds_[k].intersects(linkWorldBounds_[i]) && collide(kObject, kk, kLink, static_cast<int>(i)))
+      if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i]))
         return false;
     }
   }
@@ -409,8 +561,8 @@ std::vector<std::pair<int, int>> CollisionContext::collidingLinkPairs(const Vect
     for (std::size_t i = 0; i < world_.linkBodies.size() && !hit; ++i) {
       if (world_.linkBodies[i].owner != la) continue;
       for (std::size_t j = 0; j < world_.linkBodies.size() && !hit; ++j)
-        hit = world_.linkBodies[j].owner == lb && linkWorldBounds_[i].intersects(linkWorldBounds_[j]) &&
-              collide(kLink, static_cast<int>(i), kLink, static_cast<int>(j));
+        hit = world_.linkBodies[j].owner == lb &&
+              !pairFree(kLink, static_cast<int>(i), linkWorldBounds_[i], kLink, static_cast<int>(j), linkWorldBounds_[j], 0);
     }
     if (hit) hits.emplace_back(la, lb);
   }
@@ -433,6 +585,39 @@ bool CollisionContext::objectValid(const VectorX& q, const ObjectState& object) 
   ++counters.checks;
   updateRobot(q);
   return objectPairsFree(object);
+}
+
+bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope,
+                                      const VectorX& step, double cap, double& steps) {
+  ++counters.checks;
+  updateRobot(q);
+  steps_ = std::max(0.0, cap);
+  step_ = &step;
+  pending_.clear();
+  bool free = true;
+  if (scope != CheckScope::ObjectOnly) free = robotPairsFree();
+  if (free && scope != CheckScope::RobotOnly) free = objectPairsFree(object);
+  steps = 0.0;
+  if (free) {
+    // Boxes and capsules gave each pending pair a lower bound of its gap. Refining them from the
+    // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
+    // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
+    auto ratio = [](const Pending& p) { return p.gap / p.shrink; };
+    std::sort(pending_.begin(), pending_.end(), [&](const Pending& x, const Pending& y) { return ratio(x) < ratio(y); });
+    steps = steps_;
+    for (const Pending& p : pending_) {
+      if (ratio(p) >= steps) break;
+      ++counters.distanceQueries;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      fcl::distance(p.a, p.b, request, result);
+      steps = std::min(steps, std::max(p.gap, result.min_distance - kDistanceSlack) / p.shrink);
+    }
+    steps = std::max(0.0, steps);
+  }
+  steps_ = 0.0;
+  step_ = nullptr;
+  return free;
 }
 
 }  // namespace regrasp

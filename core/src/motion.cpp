@@ -1,21 +1,27 @@
 #include "regrasp/motion.h"
 
 #include <cmath>
-#include <deque>
+#include <algorithm>
 #include <tuple>
 
 namespace regrasp {
 
 namespace {
 
-// Largest distance from a link frame to any point of its collision geometry.
-double linkReach(const Link& link) {
+// Largest distance from a link frame to any point of a geometry fixed to it.
+double geometryReach(const Geometry& g) {
+  const auto b = g.shape.localBounds();
   double r = 0.0;
-  for (const auto& g : link.collision) {
-    const auto b = g.shape.localBounds();
-    for (int c = 0; c < 8; ++c)
-      r = std::max(r, (g.origin * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
-  }
+  for (int c = 0; c < 8; ++c) r = std::max(r, (g.origin * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
+  return r;
+}
+
+// ... of its collision geometry and of the shapes the scene adds to it (a gripper the URDF lacks).
+double linkReach(const Scene& s, int link) {
+  double r = 0.0;
+  for (const auto& g : s.robot.links()[link].collision) r = std::max(r, geometryReach(g));
+  for (const auto& lg : s.linkGeometries)
+    if (lg.link == link) r = std::max(r, geometryReach(lg.geometry));
   return r;
 }
 
@@ -51,7 +57,7 @@ MotionMetric::MotionMetric(const Scene& scene) : model_(scene.robot) {
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<double> linkR(links.size()), jointR(joints.size(), 0.0);
     for (std::size_t l = 0; l < links.size(); ++l) {
-      linkR[l] = linkReach(links[l]);
+      linkR[l] = linkReach(scene, static_cast<int>(l));
       if (pass == 1 && static_cast<int>(l) == scene.endEffector) linkR[l] = std::max(linkR[l], carried);
     }
     // Joints are stored parents-first: a reverse sweep sees children before parents.
@@ -109,23 +115,63 @@ bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& obje
   return false;
 }
 
+BisectionWalk::BisectionWalk(int n)
+    : n_(std::max(1, n)), unknown_(n_ - 1), state_(static_cast<std::size_t>(n_) + 1, kUnknown),
+      intervals_{{0, n_}} {
+  intervals_.reserve(static_cast<std::size_t>(n_));
+}
+
+bool BisectionWalk::next(int& index, double& cap) {
+  while (head_ < intervals_.size()) {
+    const auto [lo, hi] = intervals_[head_++];
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    intervals_.emplace_back(lo, mid);
+    intervals_.emplace_back(mid, hi);
+    if (state_[static_cast<std::size_t>(mid)] != kUnknown) continue;
+    state_[static_cast<std::size_t>(mid)] = kChecked;
+    --unknown_;
+    index = mid;
+    cap = std::max(mid - lo, hi - mid);
+    return true;
+  }
+  return false;
+}
+
+int BisectionWalk::certify(int index, double steps) {
+  if (!(steps > 0.0)) return 0;
+  const int k = std::max(0, static_cast<int>(std::ceil(steps)) - 1);  // strictly fewer than `steps` away
+  int proven = 0;
+  for (int j = std::max(1, index - k); j <= std::min(n_ - 1, index + k); ++j) {
+    char& st = state_[static_cast<std::size_t>(j)];
+    if (st != kUnknown) continue;
+    st = kCertified;
+    ++proven;
+  }
+  unknown_ -= proven;
+  return proven;
+}
+
+VectorX subStep(const RobotModel& model, const VectorX& a, const VectorX& b, int n) {
+  return model.difference(a, b).cwiseAbs() / static_cast<double>(std::max(1, n));
+}
+
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
                   const ObjectState& object, const SegmentCheck& check) {
   const RobotModel& m = ctx.scene().robot;
   const bool carrying = object.kind == ObjectState::Kind::Grasped && check.scope != CheckScope::RobotOnly;
-  const int n = metric.steps(a, b, check.step, carrying);
+  const double length = metric.displacementBound(a, b, carrying);
+  const int n = std::max(1, static_cast<int>(std::ceil(length / check.step)));
   if (check.checkEnds && (!stateValid(ctx, a, object, check.scope) || !stateValid(ctx, b, object, check.scope)))
     return false;
-  // Bisection order: the midpoint first, then the quarter points, ... (rejects ~20x sooner).
-  std::deque<std::pair<int, int>> intervals{{0, n}};
-  while (!intervals.empty()) {
-    auto [lo, hi] = intervals.front();
-    intervals.pop_front();
-    if (hi - lo < 2) continue;
-    const int mid = (lo + hi) / 2;
-    if (!stateValid(ctx, m.interpolate(a, b, static_cast<double>(mid) / n), object, check.scope)) return false;
-    intervals.emplace_back(lo, mid);
-    intervals.emplace_back(mid, hi);
+  BisectionWalk walk(n);
+  const VectorX step = subStep(m, a, b, n);
+  int index = 0;
+  double cap = 0.0, proven = 0.0;
+  while (walk.next(index, cap)) {
+    if (!ctx.certifiedValid(m.interpolate(a, b, static_cast<double>(index) / n), object, check.scope, step, cap, proven))
+      return false;
+    ctx.counters.certifiedStates += walk.certify(index, proven);
   }
   return true;
 }

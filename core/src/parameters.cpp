@@ -54,8 +54,8 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "toward a random value) and test the reached configuration with Type2 links (0 = the paper's expansions only)",
        [](const PlannerSettings& s) { return s.extension; }, [](PlannerSettings& s, double v) { s.extension = v; }},
       {"query_checks", K::Integer, 100, 1e9,
-       "collision checks a transit/transfer query may make while the graph expands (most Type2 tests fail: "
-       "this bounds what each failure costs)",
+       "motion states a transit/transfer query may cover while the graph expands, checked or proven free by a "
+       "certificate (most Type2 tests fail: this bounds what each failure costs)",
        [](const PlannerSettings& s) { return double(s.queryChecks); },
        [](PlannerSettings& s, double v) { s.queryChecks = int(v); }},
   };

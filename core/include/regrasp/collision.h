@@ -26,6 +26,13 @@ struct ObjectState {
   static ObjectState grasped(const Pose& inTool) { return {Kind::Grasped, inTool}; }
 };
 
+/// Which collision pairs a check considers.
+enum class CheckScope {
+  Full,         // robot self + obstacles + object
+  RobotOnly,    // robot among obstacles (static roadmap)
+  ObjectOnly,   // pairs involving the object (labelling static-roadmap edges)
+};
+
 /// Shared, immutable collision geometry of a scene: BVHs, local bounds, the pair lists.
 class CollisionWorld {
 public:
@@ -54,6 +61,15 @@ public:
   std::vector<std::string> warnings;           // e.g. a fixed base link touching the floor
   std::vector<bool> gripperBody;               // per linkBody: may touch the object when grasped
   std::vector<bool> linkHasBodies;             // per link
+  // Lever arms of pairs for certificates (m per rad, 1 per m, per variable): a pair's gap can
+  // shrink by at most arms . |dq| when the robot moves by dq. Only the joints between the two
+  // bodies count for a pair on the robot; a held object's arms are base + reach * rot, with
+  // `reach` how far its points are from the end effector's frame under the grasp.
+  std::vector<VectorX> bodyArms;                   // per linkBody, against anything static
+  std::vector<VectorX> selfArms;                   // per selfPairs entry
+  std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
+  VectorX heldWorldBase, heldWorldRot;             // the held object against the obstacles
+  std::vector<double> objectBodyReach;             // per objectBody: farthest point from the object frame
 
 private:
   std::shared_ptr<const Scene> scene_;
@@ -64,6 +80,8 @@ struct CollisionCounters {
   std::uint64_t checks = 0;        // configuration validity checks
   std::uint64_t narrowPhase = 0;   // fcl::collide calls after AABB and capsule culling
   std::uint64_t capsuleCulled = 0; // pairs whose boxes overlap but bounding capsules do not
+  std::uint64_t distanceQueries = 0;  // fcl::distance calls refining a certificate
+  std::uint64_t certifiedStates = 0;  // motion states proven free by a certificate, not checked
 };
 
 /// Squared distance between segments p1-q1 and p2-q2 (either may be a point).
@@ -86,6 +104,12 @@ public:
   bool robotValid(const VectorX& q);
   /// Only the pairs involving the object (object/robot, object/obstacles). One check.
   bool objectValid(const VectorX& q, const ObjectState& object);
+  /// Validity under `scope`, with a certificate when q is free: every q + t * dq with |t| <
+  /// `steps` (in [0, cap]) and |dq| = `step` componentwise is free for the same pairs. It is the
+  /// smallest over pairs of gap / (pair arms . step); gaps come from boxes and capsules, and from
+  /// fcl::distance for the pairs that would otherwise hold it below `cap`. One check.
+  bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
+                      double& steps);
 
   /// The link pairs among `pairs` whose geometries (scene link shapes included) touch at q,
   /// whatever the pair lists say: how `regrasp disable-pairs` tells which pairs can collide.
@@ -103,13 +127,26 @@ private:
   void updateRobot(const VectorX& q);
   bool robotPairsFree();
   bool objectPairsFree(const ObjectState& object);
-  bool collide(int kindA, int a, int kindB, int b);
+  /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
+  /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_.
+  bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
+                const Eigen::AlignedBox3d& boxB, double shrink);
+  double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(*step_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> linkObjects_, obstacleObjects_,
       objectObjects_;
   std::vector<Eigen::AlignedBox3d> linkWorldBounds_, objectWorldBounds_;
   std::string lastCollision_;
+  double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
+  const VectorX* step_ = nullptr;   // |dq| of one step while certifying
+  struct Pending {                  // a pair whose gap bound holds the certificate below steps_
+    const fcl::CollisionObject<double>* a;
+    const fcl::CollisionObject<double>* b;
+    double shrink, gap;
+  };
+  std::vector<Pending> pending_;
+  std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
 };
 
 }  // namespace regrasp

@@ -24,13 +24,6 @@ private:
   VectorX arms_, armsCarrying_;
 };
 
-/// Which collision pairs a motion check considers.
-enum class CheckScope {
-  Full,         // robot self + obstacles + object
-  RobotOnly,    // robot among obstacles (static roadmap)
-  ObjectOnly,   // pairs involving the object (labelling static-roadmap edges)
-};
-
 /// The path validator's resolution, as a fraction of step_size: planners check what they return
 /// at this step so the validator accepts it.
 constexpr double kValidationResolution = 0.5;
@@ -41,8 +34,40 @@ struct SegmentCheck {
   bool checkEnds = false;       // the end states are usually known to be valid already
 };
 
+/// The interior states of an n-step straight motion in bisection order (the midpoint, then the
+/// quarter points, ...: a colliding motion is rejected ~20x sooner than walking it), skipping the
+/// states a checked state's certificate (CollisionContext::certifiedValid) proves free.
+class BisectionWalk {
+public:
+  explicit BisectionWalk(int n);
+  /// The next state to check and the certificate worth asking for it (sub-steps); false when
+  /// none is left.
+  bool next(int& index, double& cap);
+  /// A checked free state's certificate (sub-steps): marks the states it proves free; returns
+  /// their number.
+  int certify(int index, double steps);
+  /// States neither checked nor proven free yet.
+  int unknown() const { return unknown_; }
+  /// Whether interior state `index` was proven free without a check.
+  bool certified(int index) const { return state_[static_cast<std::size_t>(index)] == kCertified; }
+  int steps() const { return n_; }
+
+private:
+  static constexpr char kUnknown = 0, kChecked = 1, kCertified = 2;
+  int n_;
+  int unknown_;
+  std::vector<char> state_;
+  std::vector<std::pair<int, int>> intervals_;
+  std::size_t head_ = 0;
+};
+
+/// |b - a| / n componentwise (continuous variables the short way): the step a certificate of a
+/// state on the n-step motion a -> b is asked for.
+VectorX subStep(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
+
 /// Checks the straight joint-space segment a -> b (interpolated with RobotModel::interpolate)
-/// in bisection order (rejects colliding segments early). Counts one check per state.
+/// along a BisectionWalk: every state a step apart is checked or proven free by a certificate, so
+/// the verdict is that of checking them all. Counts one check per checked state.
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a,
                   const VectorX& b, const ObjectState& object, const SegmentCheck& check);
 

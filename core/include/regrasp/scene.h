@@ -67,7 +67,7 @@ struct PlannerSettings {
   double localSampling = 0.0;  // share of NEW_CONFIG draws near a graph node (0: uniform only)
   double localSamplingScale = 0.02;  // their spread, as a fraction of each parameter range
   double extension = 0.0;      // share of expansions that grow a component along a Type1 path (0: paper)
-  int queryChecks = 50000;     // collision checks one transit/transfer query may make while expanding
+  int queryChecks = 50000;     // motion states (checked or certified free) one transit/transfer query may cover while expanding
 };
 
 /// Loaded scene; never modified after loadScene returns.

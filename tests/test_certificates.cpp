@@ -1,0 +1,208 @@
+// Certificates of free states (CollisionContext::certifiedValid): the lever arms bound how far
+// points move, states within a certificate are free, and segment checks that skip the states
+// certificates prove free reach the verdict of checking every state.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "regrasp/collision.h"
+#include "regrasp/motion.h"
+#include "test_support.h"
+
+using namespace regrasp;
+using namespace regrasp::test;
+
+namespace {
+
+const char* const kScenes[] = {"cage", "mulgp", "mobm", "kr5"};
+
+std::shared_ptr<const Scene> bundled(const std::string& name) {
+  if (name == "kr5" && !exists("/usr/share/doc/dart/data/urdf/KR5/KR5 sixx R650.urdf")) return nullptr;
+  return loadScene(sourcePath("scenes/" + name + "/scene.yaml"));
+}
+
+VectorX uniform(const RobotModel& m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  VectorX q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    const Variable& v = m.variables()[i];
+    const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
+    q[i] = lo + (hi - lo) * u(rng);
+  }
+  return q;
+}
+
+// The held object's pose in the tool frame for the middle of grasp domain g.
+Pose heldPose(const Scene& s, int g) {
+  const auto& chain = s.grasps[g].chain;
+  VectorX p(chain.dimension());
+  for (int i = 0; i < p.size(); ++i) p[i] = 0.5 * (chain.joints[i].lower + chain.joints[i].upper);
+  return s.grasps[g].eeInObject(p).inverse();
+}
+
+std::vector<Vec3> corners(const Pose& t, const Eigen::AlignedBox3d& b) {
+  std::vector<Vec3> out;
+  for (int c = 0; c < 8; ++c) out.push_back(t * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  return out;
+}
+
+class Certificates : public ::testing::TestWithParam<const char*> {};
+
+}  // namespace
+
+TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  const RobotModel& m = scene->robot;
+  KinematicsData ka(m), kb(m);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  double tightest = 0.0;  // largest ratio of a measured change to its bound
+  for (int trial = 0; trial < 300; ++trial) {
+    const VectorX a = uniform(m, rng);
+    VectorX dq(m.dof());
+    for (int i = 0; i < m.dof(); ++i) dq[i] = 0.02 * n(rng);
+    const VectorX b = a + dq;
+    forwardKinematics(m, scene->robotBase, a, ka);
+    forwardKinematics(m, scene->robotBase, b, kb);
+    const VectorX step = dq.cwiseAbs();
+    auto bodyCorners = [&](const KinematicsData& k, int i) {
+      const auto& body = world.linkBodies[i];
+      return corners(k.linkPoses[body.owner] * body.origin, body.bounds);
+    };
+    auto check = [&](double change, double bound, const std::string& what) {
+      EXPECT_LE(change, bound + 1e-9) << what << ", trial " << trial;
+      if (bound > 1e-6) tightest = std::max(tightest, change / bound);
+    };
+    for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+      const auto pa = bodyCorners(ka, static_cast<int>(i)), pb = bodyCorners(kb, static_cast<int>(i));
+      for (int c = 0; c < 8; ++c) check((pb[c] - pa[c]).norm(), world.bodyArms[i].dot(step), "body " + std::to_string(i));
+    }
+    for (std::size_t p = 0; p < world.selfPairs.size(); ++p) {
+      const auto [i, j] = world.selfPairs[p];
+      const auto ia = bodyCorners(ka, i), ib = bodyCorners(kb, i), ja = bodyCorners(ka, j), jb = bodyCorners(kb, j);
+      for (int c = 0; c < 8; ++c)
+        for (int d = 0; d < 8; ++d)
+          check(std::abs((ib[c] - jb[d]).norm() - (ia[c] - ja[d]).norm()), world.selfArms[p].dot(step),
+                "self pair " + std::to_string(p));
+    }
+    // A held object (the first grasp domain's middle) against the world and each link body.
+    const Pose held = scene->tool * heldPose(*scene, 0);
+    double reach = 0.0;
+    for (double r : world.objectBodyReach) reach = std::max(reach, held.translation().norm() + r);
+    std::vector<Vec3> oa, ob;
+    for (const auto& body : world.objectBodies) {
+      for (const Vec3& p : corners(ka.linkPoses[scene->endEffector] * held * body.origin, body.bounds)) oa.push_back(p);
+      for (const Vec3& p : corners(kb.linkPoses[scene->endEffector] * held * body.origin, body.bounds)) ob.push_back(p);
+    }
+    for (std::size_t c = 0; c < oa.size(); ++c)
+      check((ob[c] - oa[c]).norm(), world.heldWorldBase.dot(step) + reach * world.heldWorldRot.dot(step), "held object");
+    for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+      const auto la = bodyCorners(ka, static_cast<int>(i)), lb = bodyCorners(kb, static_cast<int>(i));
+      const double bound = world.heldBase[i].dot(step) + reach * world.heldRot[i].dot(step);
+      for (std::size_t c = 0; c < oa.size(); ++c)
+        for (int d = 0; d < 8; ++d)
+          check(std::abs((ob[c] - lb[d]).norm() - (oa[c] - la[d]).norm()), bound, "held object vs body " + std::to_string(i));
+    }
+  }
+  // Not vacuous: some measured change comes within a factor 2 of its bound.
+  EXPECT_GT(tightest, 0.5);
+}
+
+TEST_P(Certificates, StatesWithinACertificateAreFree) {
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  CollisionContext ctx(world), plain(world);
+  const RobotModel& m = scene->robot;
+  const MotionMetric metric(*scene);
+  const Pose resting = scene->placements[scene->start.domain].objectPose(scene->start.params);
+  const std::vector<std::pair<ObjectState, CheckScope>> cases{
+      {ObjectState::absent(), CheckScope::RobotOnly},
+      {ObjectState::placed(resting), CheckScope::Full},
+      {ObjectState::placed(resting), CheckScope::ObjectOnly},
+      {ObjectState::grasped(heldPose(*scene, 0)), CheckScope::Full},
+      {ObjectState::grasped(heldPose(*scene, 0)), CheckScope::ObjectOnly}};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int certified = 0, wide = 0, blockedFarther = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const auto& [object, scope] = cases[trial % cases.size()];
+    const VectorX q = uniform(m, rng);
+    // A step in a random direction moving no point more than 1 cm, as a motion's sub-step does.
+    VectorX dir(m.dof());
+    for (int i = 0; i < m.dof(); ++i) dir[i] = u(rng);
+    const bool carrying = object.kind == ObjectState::Kind::Grasped;
+    dir *= 0.01 / metric.displacementBound(VectorX::Zero(m.dof()), dir, carrying);
+    double steps = 0.0;
+    if (!ctx.certifiedValid(q, object, scope, dir.cwiseAbs(), 40.0, steps)) continue;
+    EXPECT_LE(steps, 40.0);
+    ++certified;
+    wide += steps >= 3.0;
+    for (int k = 0; k < 12; ++k) {
+      const double t = (k < 2 ? (k == 0 ? 1.0 : -1.0) * (1.0 - 1e-9) : u(rng)) * steps;
+      const VectorX p = q + t * dir;
+      EXPECT_TRUE(stateValid(plain, p, object, scope))
+          << GetParam() << ", trial " << trial << ": t = " << t << " of " << steps << " steps, " << plain.lastCollision();
+    }
+    // Not vacuous: the samples run into obstacles past their certificate.
+    for (double t : {3.0 * steps + 1.0, -3.0 * steps - 1.0})
+      blockedFarther += !stateValid(plain, q + t * dir, object, scope);
+  }
+  EXPECT_GT(certified, 300);
+  EXPECT_GT(wide, certified / 10) << "certificates of 3 steps or more";
+  EXPECT_GT(blockedFarther, 10);
+  EXPECT_GT(ctx.counters.distanceQueries, 0u);
+}
+
+TEST_P(Certificates, SegmentVerdictsAreThoseOfCheckingEveryState) {
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  CollisionContext ctx(world), plain(world);
+  const RobotModel& m = scene->robot;
+  const MotionMetric metric(*scene);
+  const Pose resting = scene->placements[scene->start.domain].objectPose(scene->start.params);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int free = 0, blocked = 0;
+  std::uint64_t states = 0;
+  for (int trial = 0; trial < 20000 && (free < 10 || blocked < 10); ++trial) {
+    const ObjectState object = trial % 3 == 0   ? ObjectState::absent()
+                               : trial % 3 == 1 ? ObjectState::placed(resting)
+                                                : ObjectState::grasped(heldPose(*scene, 0));
+    VectorX a = uniform(m, rng);
+    if (!plain.valid(a, object)) continue;
+    // Short motions are mostly free, motions to anywhere mostly blocked.
+    VectorX b = a;
+    if (trial % 2 == 0) {
+      b = uniform(m, rng);
+    } else {
+      for (int i = 0; i < m.dof(); ++i) b[i] += 0.6 * u(rng);
+      m.enforceBounds(b);
+    }
+    if (!plain.valid(b, object)) continue;
+    SegmentCheck check;
+    check.step = scene->planner.stepSize;
+    const bool carrying = object.kind == ObjectState::Kind::Grasped;
+    const int n = metric.steps(a, b, check.step, carrying);
+    bool every = true;
+    for (int k = 1; k < n && every; ++k) every = plain.valid(m.interpolate(a, b, double(k) / n), object);
+    const auto before = ctx.counters.checks;
+    EXPECT_EQ(segmentValid(ctx, metric, a, b, object, check), every) << GetParam() << ", trial " << trial;
+    (every ? free : blocked) += 1;
+    if (every) {
+      states += n - 1;
+      EXPECT_LE(ctx.counters.checks - before, static_cast<std::uint64_t>(n - 1));
+    }
+  }
+  EXPECT_GE(free, 10) << blocked;
+  EXPECT_GE(blocked, 10) << free;
+  // Certificates stood in for checks along the free motions.
+  EXPECT_GT(ctx.counters.certifiedStates, states / 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Certificates, ::testing::ValuesIn(kScenes),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
