@@ -16,6 +16,9 @@ using namespace regrasp::test;
 namespace {
 
 const char* const kScenes[] = {"cage", "mulgp", "mobm", "kr5"};
+// Scenes of primitives: the KR5's links are convex pieces of meshes, whose gaps are not refined
+// (CollisionContext::certifiedValid), so its certificates stay near zero.
+const char* const kPrimitiveScenes[] = {"cage", "mulgp", "mobm"};
 
 std::shared_ptr<const Scene> bundled(const std::string& name) {
   if (name == "kr5" && !exists("/usr/share/doc/dart/data/urdf/KR5/KR5 sixx R650.urdf")) return nullptr;
@@ -48,6 +51,7 @@ std::vector<Vec3> corners(const Pose& t, const Eigen::AlignedBox3d& b) {
 }
 
 class Certificates : public ::testing::TestWithParam<const char*> {};
+class CertifiedMotions : public ::testing::TestWithParam<const char*> {};
 
 }  // namespace
 
@@ -111,9 +115,9 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
   EXPECT_GT(tightest, 0.5);
 }
 
-TEST_P(Certificates, StatesWithinACertificateAreFree) {
+TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
   auto scene = bundled(GetParam());
-  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  ASSERT_TRUE(scene);
   const CollisionWorld world(scene);
   CollisionContext ctx(world), plain(world);
   const RobotModel& m = scene->robot;
@@ -157,9 +161,9 @@ TEST_P(Certificates, StatesWithinACertificateAreFree) {
   EXPECT_GT(ctx.counters.distanceQueries, 0u);
 }
 
-TEST_P(Certificates, SegmentVerdictsAreThoseOfCheckingEveryState) {
+TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
   auto scene = bundled(GetParam());
-  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  ASSERT_TRUE(scene);
   const CollisionWorld world(scene);
   CollisionContext ctx(world), plain(world);
   const RobotModel& m = scene->robot;
@@ -205,4 +209,6 @@ TEST_P(Certificates, SegmentVerdictsAreThoseOfCheckingEveryState) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Certificates, ::testing::ValuesIn(kScenes),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
+INSTANTIATE_TEST_SUITE_P(Scenes, CertifiedMotions, ::testing::ValuesIn(kPrimitiveScenes),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });

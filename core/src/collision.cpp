@@ -454,6 +454,13 @@ double boxGapSquared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b)
 // this much off what it reports.
 constexpr double kDistanceSlack = 1e-5;
 
+// Gaps worth an fcl::distance call: between primitives GJK takes about a microsecond; on the
+// convex pieces of a mesh it scans every vertex (KR5: 3x the plan's time for its certificates).
+bool cheapDistance(const fcl::CollisionGeometry<double>& g) {
+  const fcl::NODE_TYPE t = g.getNodeType();
+  return t == fcl::GEOM_BOX || t == fcl::GEOM_SPHERE || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CAPSULE;
+}
+
 }  // namespace
 
 bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
@@ -500,7 +507,10 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
       return false;
     }
   }
-  if (gap < need) pending_.push_back({object(kindA, a), object(kindB, b), shrink, gap});
+  if (gap < need) {
+    const bool refine = cheapDistance(*body(kindA, a).geometry) && cheapDistance(*body(kindB, b).geometry);
+    pending_.push_back({object(kindA, a), object(kindB, b), shrink, gap, refine});
+  }
   return true;
 }
 
@@ -607,6 +617,10 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     steps = steps_;
     for (const Pending& p : pending_) {
       if (ratio(p) >= steps) break;
+      if (!p.refine) {  // its bound is final, and every later one is larger
+        steps = ratio(p);
+        break;
+      }
       ++counters.distanceQueries;
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;

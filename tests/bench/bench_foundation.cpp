@@ -1,9 +1,10 @@
-// Kernel microbenchmarks on the Cage scene: validity checks, FK and IK per second.
+// Kernel microbenchmarks on the Cage scene: validity checks, motion checks, FK and IK per second.
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "regrasp/collision.h"
+#include "regrasp/motion.h"
 #include "regrasp/kinematics.h"
 
 using namespace regrasp;
@@ -41,6 +42,50 @@ void BM_ValidityCheck(benchmark::State& state) {
   state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ValidityCheck);
+
+// Straight motions of the Cage arm, 1 cm resolution, the bar resting at its start: every state
+// checked (arg 0), or skipping those certificates prove free (arg 1, what the planners do).
+void BM_MotionCheck(benchmark::State& state) {
+  auto scene = cage();
+  CollisionWorld world(scene);
+  CollisionContext ctx(world);
+  const MotionMetric metric(*scene);
+  const RobotModel& m = scene->robot;
+  const ObjectState bar = ObjectState::placed(scene->placements[0].objectPose(scene->start.params));
+  // Free motions 0.5 rad long in every joint from valid states (as short transit/transfer
+  // motions and roadmap edges are): the case certificates are for.
+  std::vector<std::pair<VectorX, VectorX>> motions;
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  SegmentCheck check;
+  check.step = 0.01;
+  for (const VectorX& a : randomConfigs(m, 4096, 7)) {
+    if (motions.size() == 256) break;
+    VectorX b = a;
+    for (int i = 0; i < m.dof(); ++i) b[i] += u(rng);
+    m.enforceBounds(b);
+    if (ctx.valid(a, bar) && ctx.valid(b, bar) && segmentValid(ctx, metric, a, b, bar, check)) motions.emplace_back(a, b);
+  }
+  const bool certify = state.range(0) == 1;
+  std::uint64_t states = 0;
+  const std::uint64_t checks0 = ctx.counters.checks;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = motions[i++ % motions.size()];
+    const int n = metric.steps(a, b, check.step, false);
+    states += static_cast<std::uint64_t>(n - 1);
+    if (certify) {
+      benchmark::DoNotOptimize(segmentValid(ctx, metric, a, b, bar, check));
+    } else {
+      bool ok = true;
+      for (int k = 1; k < n && ok; ++k) ok = ctx.valid(m.interpolate(a, b, double(k) / n), bar);
+      benchmark::DoNotOptimize(ok);
+    }
+  }
+  state.counters["states/s"] = benchmark::Counter(static_cast<double>(states), benchmark::Counter::kIsRate);
+  state.counters["checks/state"] = static_cast<double>(ctx.counters.checks - checks0) / static_cast<double>(states);
+}
+BENCHMARK(BM_MotionCheck)->Arg(0)->Arg(1);
 
 void BM_ForwardKinematics(benchmark::State& state) {
   auto scene = cage();

@@ -144,6 +144,7 @@ private:
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
     double shrink, gap;
+    bool refine;                    // worth an fcl::distance call
   };
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
