@@ -1030,6 +1030,7 @@ PlannerStats ManipulationPlanner::stats() const {
   s.cgcpTime = i.cgcpTime;
   s.connectionTime = i.connectionTime;
   s.collisionChecks = i.ctx.counters.checks;
+  s.certifiedStates = i.ctx.counters.certifiedStates;
   s.localCgcpPaths = i.type1.pathsTested();
   s.transitTransferPaths = i.transitTransferPaths;
   s.dynamicUpdates = i.connection.stats().dynamicUpdates;

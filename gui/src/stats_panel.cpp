@@ -27,6 +27,7 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
                                      "the planner converges after ntry failures"));
   row("type1", tr("Prob(Type1)"), tr("α·(1 − cov): chance the next step tries CG∩CP paths"));
   row("checks", tr("Collision checks"));
+  row("certified", tr("Certified free"), tr("Motion states a checked state's certificate proved free, not checked"));
   row("cgcpPaths", tr("Local CG∩CP paths"), tr("Type1 local planner calls"));
   row("ttPaths", tr("Transit/transfer paths"), tr("Connection planner queries (Type2)"));
   row("updates", tr("Dynamic updates"), tr("Static roadmap edges relabelled for the object"));
@@ -108,6 +109,7 @@ void StatsPanel::update(const PlannerStats& s, const std::vector<ExpansionEvent>
                                    .arg(ntry));
   values_["type1"]->setText(QString::number(alpha * (1.0 - cov), 'f', 3));
   values_["checks"]->setText(QString::number(s.collisionChecks));
+  values_["certified"]->setText(QString::number(s.certifiedStates));
   values_["cgcpPaths"]->setText(QString::number(s.localCgcpPaths));
   values_["ttPaths"]->setText(QString::number(s.transitTransferPaths));
   values_["updates"]->setText(QString::number(s.dynamicUpdates));

@@ -327,6 +327,8 @@ private slots:
     // The statistics dock shows the studio's result.
     QCOMPARE(w.statistics()->value(QStringLiteral("checks")),
              QString::number(studio.stats["collision_checks"].get<std::uint64_t>()));
+    QCOMPARE(w.statistics()->value(QStringLiteral("certified")),
+             QString::number(studio.stats["certified_states"].get<std::uint64_t>()));
     QCOMPARE(w.statistics()->value(QStringLiteral("iterations")),
              QString::number(cli["stats"]["iterations"].get<int>()));
     QCOMPARE(w.statistics()->value(QStringLiteral("nodes")),
