@@ -177,24 +177,29 @@ struct ConnectionPlanner::Impl {
     return out;
   }
 
-  // Start and goal, and their escape configurations, are linked to their k nearest roadmap
-  // nodes, the escapes to each other (start and goal already are); the links are checked only
-  // when the search wants them, like every other edge.
-  void connectQuery() {
-    const int k = std::max(1, settings.staticRoadmapNeighbors);
+  // The escape configurations of start and goal, linked to their end and to each other.
+  void addEscapes() {
     for (int end : {startNode(), goalNode()}) {
-      for (const auto& [d, n] : roadmap.index().kNearest(vertex(end), k)) addQueryEdge(end, n);
       const int e = escapeNode(end);
       if (auto q = escape(vertex(end))) {
         queryVertices[e - roadmap.nodeCount()] = *q;
         addQueryEdge(end, e);
-        for (const auto& [d, n] : roadmap.index().kNearest(*q, k)) addQueryEdge(e, n);
       } else {
         nodeLabel[e] = NodeLabel::Invalid;
       }
     }
     if (nodeLabel[escapeNode(startNode())] != NodeLabel::Invalid && nodeLabel[escapeNode(goalNode())] != NodeLabel::Invalid)
       addQueryEdge(escapeNode(startNode()), escapeNode(goalNode()));
+  }
+
+  // Start, goal and their escapes are linked to their k nearest roadmap nodes; the links are
+  // checked only when the search wants them, like every other edge.
+  void linkToRoadmap() {
+    const int k = std::max(1, settings.staticRoadmapNeighbors);
+    for (int v : {startNode(), goalNode(), escapeNode(startNode()), escapeNode(goalNode())}) {
+      if (nodeLabel[v] == NodeLabel::Invalid) continue;
+      for (const auto& [d, n] : roadmap.index().kNearest(vertex(v), k)) addQueryEdge(v, n);
+    }
   }
 
   bool blocked(int e) const {
@@ -432,6 +437,28 @@ struct ConnectionPlanner::Impl {
     return true;
   }
 
+  /// The retreat - move - approach route through both ends' escape configurations, when all of
+  /// it is free: the motion a grasp or a placement calls for, and away from the object.
+  bool escapeRoute() {
+    auto edgeTo = [&](int u, int v) {
+      for (const auto& [w, e] : extraAdj[u])
+        if (w == v) return e;
+      return -1;
+    };
+    const int es = escapeNode(startNode()), eg = escapeNode(goalNode());
+    const std::vector<int> vertices{startNode(), es, eg, goalNode()};
+    const std::vector<int> edges{edgeTo(startNode(), es), edgeTo(es, eg), edgeTo(eg, goalNode())};
+    if (std::find(edges.begin(), edges.end(), -1) != edges.end() || !labelPath(vertices, edges)) return false;
+    for (int i = 0; i < 3; ++i)
+      if (!fine(vertex(vertices[i]), vertex(vertices[i + 1]))) {
+        settle(edges[i], false);
+        return false;
+      }
+    result.path = {vertex(startNode()), vertex(es), vertex(eg), vertex(goalNode())};
+    result.status = ConnectionStatus::Solved;
+    return true;
+  }
+
   ConnectionStatus stopStatus(const StopCondition& stop) const {
     return stop.terminated() ? ConnectionStatus::Aborted : ConnectionStatus::Timeout;
   }
@@ -534,10 +561,15 @@ struct ConnectionPlanner::Impl {
     resetQuery();
     nodeLabel[startNode()] = NodeLabel::Valid;
     nodeLabel[goalNode()] = NodeLabel::Valid;
-    // The straight motion first: when free nothing beats it, and when blocked bisection usually
-    // says so in a few checks (its label then stays known to the search).
+    // First the route through the escapes (retreat, move, approach): its middle stays clear of
+    // the object, where certificates prove long stretches free, and its short ends are what a
+    // grasp or a placement calls for. Then the straight motion: when blocked, bisection usually
+    // says so in a few checks. Both keep their labels for the search; only then are the query's
+    // vertices linked to the roadmap.
     addQueryEdge(startNode(), goalNode());
     const int direct = roadmap.edgeCount();
+    addEscapes();
+    if (escapeRoute()) return finish();
     beginEdge(direct);
     advanceEdge(direct, std::numeric_limits<std::size_t>::max());
     if (edgeLabel[direct] == EdgeLabel::Free && !fine(from, to)) edgeLabel[direct] = EdgeLabel::Blocked;
@@ -546,7 +578,7 @@ struct ConnectionPlanner::Impl {
       result.status = ConnectionStatus::Solved;
       return finish();
     }
-    connectQuery();
+    linkToRoadmap();
     if (solveOnRoadmap(stop)) return finish();
     // No path even through blocked edges: the roadmap misses this query, plain RRT-Connect.
     result.fallback = true;
