@@ -613,11 +613,15 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
     auto ratio = [](const Pending& p) { return p.gap / p.shrink; };
-    std::sort(pending_.begin(), pending_.end(), [&](const Pending& x, const Pending& y) { return ratio(x) < ratio(y); });
     steps = steps_;
-    for (const Pending& p : pending_) {
+    for (std::size_t left = pending_.size(); left > 0; --left) {
+      // The pending pair with the tightest bound (a few are refined, so no full sort).
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < left; ++k)
+        if (ratio(pending_[k]) < ratio(pending_[best])) best = k;
+      const Pending p = pending_[best];
       if (ratio(p) >= steps) break;
-      if (!p.refine) {  // its bound is final, and every later one is larger
+      if (!p.refine) {  // its bound is final, and every other one is larger
         steps = ratio(p);
         break;
       }
@@ -626,6 +630,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       fcl::DistanceResultd result;
       fcl::distance(p.a, p.b, request, result);
       steps = std::min(steps, std::max(p.gap, result.min_distance - kDistanceSlack) / p.shrink);
+      pending_[best] = pending_[left - 1];
     }
     steps = std::max(0.0, steps);
   }
