@@ -107,7 +107,7 @@ public:
   /// Validity under `scope`, with a certificate when q is free: every q + t * dq with |t| <
   /// `steps` (in [0, cap]) and |dq| = `step` componentwise is free for the same pairs. It is the
   /// smallest over pairs of gap / (pair arms . step); gaps come from boxes and capsules, and from
-  /// fcl::distance for the pairs that would otherwise hold it below `cap`. One check.
+  /// fcl::distance for the pairs of primitives that would otherwise hold it below `cap`. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
                       double& steps);
 
