@@ -51,7 +51,24 @@ std::vector<Vec3> corners(const Pose& t, const Eigen::AlignedBox3d& b) {
 }
 
 class Certificates : public ::testing::TestWithParam<const char*> {};
-class CertifiedMotions : public ::testing::TestWithParam<const char*> {};
+// A scene of primitives with two contexts: `ctx` certifies, `plain` checks state by state.
+class CertifiedMotions : public ::testing::TestWithParam<const char*> {
+protected:
+  void SetUp() override {
+    scene = bundled(GetParam());
+    ASSERT_TRUE(scene);
+    world = std::make_unique<CollisionWorld>(scene);
+    ctx = std::make_unique<CollisionContext>(*world);
+    plain = std::make_unique<CollisionContext>(*world);
+    metric = std::make_unique<MotionMetric>(*scene);
+    resting = scene->placements[scene->start.domain].objectPose(scene->start.params);
+  }
+  std::shared_ptr<const Scene> scene;
+  std::unique_ptr<CollisionWorld> world;
+  std::unique_ptr<CollisionContext> ctx, plain;
+  std::unique_ptr<MotionMetric> metric;
+  Pose resting = Pose::Identity();
+};
 
 }  // namespace
 
@@ -116,13 +133,7 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
 }
 
 TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
-  auto scene = bundled(GetParam());
-  ASSERT_TRUE(scene);
-  const CollisionWorld world(scene);
-  CollisionContext ctx(world), plain(world);
   const RobotModel& m = scene->robot;
-  const MotionMetric metric(*scene);
-  const Pose resting = scene->placements[scene->start.domain].objectPose(scene->start.params);
   const std::vector<std::pair<ObjectState, CheckScope>> cases{
       {ObjectState::absent(), CheckScope::RobotOnly},
       {ObjectState::placed(resting), CheckScope::Full},
@@ -139,36 +150,30 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
     VectorX dir(m.dof());
     for (int i = 0; i < m.dof(); ++i) dir[i] = u(rng);
     const bool carrying = object.kind == ObjectState::Kind::Grasped;
-    dir *= 0.01 / metric.displacementBound(VectorX::Zero(m.dof()), dir, carrying);
+    dir *= 0.01 / metric->displacementBound(VectorX::Zero(m.dof()), dir, carrying);
     double steps = 0.0;
-    if (!ctx.certifiedValid(q, object, scope, dir.cwiseAbs(), 40.0, steps)) continue;
+    if (!ctx->certifiedValid(q, object, scope, dir.cwiseAbs(), 40.0, steps)) continue;
     EXPECT_LE(steps, 40.0);
     ++certified;
     wide += steps >= 3.0;
     for (int k = 0; k < 12; ++k) {
       const double t = (k < 2 ? (k == 0 ? 1.0 : -1.0) * (1.0 - 1e-9) : u(rng)) * steps;
       const VectorX p = q + t * dir;
-      EXPECT_TRUE(stateValid(plain, p, object, scope))
-          << GetParam() << ", trial " << trial << ": t = " << t << " of " << steps << " steps, " << plain.lastCollision();
+      EXPECT_TRUE(stateValid(*plain, p, object, scope))
+          << GetParam() << ", trial " << trial << ": t = " << t << " of " << steps << " steps, " << plain->lastCollision();
     }
     // Not vacuous: the samples run into obstacles past their certificate.
     for (double t : {3.0 * steps + 1.0, -3.0 * steps - 1.0})
-      blockedFarther += !stateValid(plain, q + t * dir, object, scope);
+      blockedFarther += !stateValid(*plain, q + t * dir, object, scope);
   }
   EXPECT_GT(certified, 300);
   EXPECT_GT(wide, certified / 10) << "certificates of 3 steps or more";
   EXPECT_GT(blockedFarther, 10);
-  EXPECT_GT(ctx.counters.distanceQueries, 0u);
+  EXPECT_GT(ctx->counters.distanceQueries, 0u);
 }
 
 TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
-  auto scene = bundled(GetParam());
-  ASSERT_TRUE(scene);
-  const CollisionWorld world(scene);
-  CollisionContext ctx(world), plain(world);
   const RobotModel& m = scene->robot;
-  const MotionMetric metric(*scene);
-  const Pose resting = scene->placements[scene->start.domain].objectPose(scene->start.params);
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int free = 0, blocked = 0;
@@ -178,7 +183,7 @@ TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
                                : trial % 3 == 1 ? ObjectState::placed(resting)
                                                 : ObjectState::grasped(heldPose(*scene, 0));
     VectorX a = uniform(m, rng);
-    if (!plain.valid(a, object)) continue;
+    if (!plain->valid(a, object)) continue;
     // Short motions are mostly free, motions to anywhere mostly blocked.
     VectorX b = a;
     if (trial % 2 == 0) {
@@ -187,25 +192,25 @@ TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
       for (int i = 0; i < m.dof(); ++i) b[i] += 0.6 * u(rng);
       m.enforceBounds(b);
     }
-    if (!plain.valid(b, object)) continue;
+    if (!plain->valid(b, object)) continue;
     SegmentCheck check;
     check.step = scene->planner.stepSize;
     const bool carrying = object.kind == ObjectState::Kind::Grasped;
-    const int n = metric.steps(a, b, check.step, carrying);
+    const int n = metric->steps(a, b, check.step, carrying);
     bool every = true;
-    for (int k = 1; k < n && every; ++k) every = plain.valid(m.interpolate(a, b, double(k) / n), object);
-    const auto before = ctx.counters.checks;
-    EXPECT_EQ(segmentValid(ctx, metric, a, b, object, check), every) << GetParam() << ", trial " << trial;
+    for (int k = 1; k < n && every; ++k) every = plain->valid(m.interpolate(a, b, double(k) / n), object);
+    const auto before = ctx->counters.checks;
+    EXPECT_EQ(segmentValid(*ctx, *metric, a, b, object, check), every) << GetParam() << ", trial " << trial;
     (every ? free : blocked) += 1;
     if (every) {
       states += n - 1;
-      EXPECT_LE(ctx.counters.checks - before, static_cast<std::uint64_t>(n - 1));
+      EXPECT_LE(ctx->counters.checks - before, static_cast<std::uint64_t>(n - 1));
     }
   }
   EXPECT_GE(free, 10) << blocked;
   EXPECT_GE(blocked, 10) << free;
   // Certificates stood in for checks along the free motions.
-  EXPECT_GT(ctx.counters.certifiedStates, states / 4);
+  EXPECT_GT(ctx->counters.certifiedStates, states / 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Certificates, ::testing::ValuesIn(kScenes),
