@@ -93,9 +93,8 @@ struct ConnectionPlanner::Impl {
   std::vector<EdgeLabel> edgeLabel;
   /// Bisection progress of an edge whose label is still being established.
   struct Progress {
-    BisectionWalk walk{1};  // the interior states segmentValid would visit
-    VectorX step;           // |dq| of one of its sub-steps
-    CheckScope scope = CheckScope::ObjectOnly;
+    BisectionWalk walk;  // the interior states segmentValid would visit
+    CheckScope scope;
   };
   std::vector<Progress> progress;  // by edge, for edges in edgeLabel that started checking
   std::vector<int> progressOf;     // edge -> index into progress, -1 none
@@ -338,10 +337,8 @@ struct ConnectionPlanner::Impl {
     const auto [a, b] = ends(e);
     const VectorX &qa = vertex(a), &qb = vertex(b);
     const ObjectState& object = query->object;
-    Progress p;
-    if (isQueryEdge(e)) {
-      p.scope = CheckScope::Full;  // a new motion: robot and object
-    } else {
+    CheckScope scope = CheckScope::Full;  // a query edge is a new motion: robot and object
+    if (!isQueryEdge(e)) {
       if (object.kind == ObjectState::Kind::Absent) return settle(e, true);
       const StaticRoadmap::Carry carry = roadmap.edge(e).carry;
       if (carrying(e) && carry == StaticRoadmap::Carry::Invalid) return settle(e, false);
@@ -350,32 +347,25 @@ struct ConnectionPlanner::Impl {
         return settle(e, true);
       }
       // Carrying states of an edge no transfer has checked yet: the robot's pairs too.
-      p.scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
+      scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
-    const int n = segmentSteps(motion, qa, qb, object, settings.stepSize);
-    p.walk = BisectionWalk(n);
-    p.step = subStep(world.scene().robot, qa, qb, n);
     progressOf[e] = static_cast<int>(progress.size());
-    progress.push_back(std::move(p));
+    progress.push_back(
+        {BisectionWalk(world.scene().robot, qa, qb, segmentSteps(motion, qa, qb, object, settings.stepSize)), scope});
   }
 
   /// Checks up to `count` more states of edge e; settles it when one fails or none is left.
   void advanceEdge(int e, std::size_t count) {
     Progress& p = progress[progressOf[e]];
-    const auto [a, b] = ends(e);
-    const VectorX &qa = vertex(a), &qb = vertex(b);
-    const RobotModel& model = world.scene().robot;
     const bool settlesCarry = carrying(e) && p.scope == CheckScope::Full;
-    int index = 0;
-    double cap = 0.0, proven = 0.0;
-    for (std::size_t k = 0; k < count && p.walk.next(index, cap); ++k) {
-      const VectorX q = model.interpolate(qa, qb, static_cast<double>(index) / p.walk.steps());
-      if (!ctx->certifiedValid(q, query->object, p.scope, p.step, cap, proven)) {
+    bool free = true;
+    for (std::size_t k = 0; k < count && p.walk.checkNext(*ctx, query->object, p.scope, free); ++k) {
+      if (!free) {
         // Blocked by the object, or by the robot alone (then for every later transfer too).
-        if (settlesCarry && !ctx->robotValid(q)) roadmap.setCarry(e, StaticRoadmap::Carry::Invalid);
+        if (settlesCarry && !ctx->robotValid(p.walk.state(p.walk.lastChecked())))
+          roadmap.setCarry(e, StaticRoadmap::Carry::Invalid);
         return settle(e, false);
       }
-      ctx->counters.certifiedStates += p.walk.certify(index, proven);
     }
     if (p.walk.unknown() == 0) {
       if (settlesCarry) roadmap.setCarry(e, StaticRoadmap::Carry::Valid);

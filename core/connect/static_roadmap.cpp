@@ -203,21 +203,16 @@ bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int 
       sweep[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
     }
   };
-  BisectionWalk walk(n);
-  const VectorX step = subStep(model, a, b, n);
-  int index = 0;
-  double cap = 0.0, proven = 0.0;
-  while (walk.next(index, cap)) {
-    const VectorX q = model.interpolate(a, b, static_cast<double>(index) / n);
-    if (!ctx.certifiedValid(q, ObjectState::absent(), CheckScope::RobotOnly, step, cap, proven)) return false;
-    ctx.counters.certifiedStates += walk.certify(index, proven);
+  BisectionWalk walk(model, a, b, n);
+  for (bool free = true; walk.checkNext(ctx, ObjectState::absent(), CheckScope::RobotOnly, free);) {
+    if (!free) return false;
     extend(ctx.kinematics());
   }
   std::optional<KinematicsData> kin;
   for (int j = 1; j < n; ++j) {
     if (!walk.certified(j)) continue;
     if (!kin) kin.emplace(model);
-    forwardKinematics(model, scene.robotBase, model.interpolate(a, b, static_cast<double>(j) / n), *kin);
+    forwardKinematics(model, scene.robotBase, walk.state(j), *kin);
     extend(*kin);
   }
   return true;

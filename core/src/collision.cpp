@@ -192,13 +192,6 @@ CollisionWorld::Capsule boundingCapsule(const fcl::CollisionGeometry<double>& g,
   return c;
 }
 
-// Farthest point of a box (placed at `origin` in some frame) from that frame's origin.
-double pointsReach(const Pose& origin, const Eigen::AlignedBox3d& bounds) {
-  double r = 0.0;
-  for (int c = 0; c < 8; ++c) r = std::max(r, (origin * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
-  return r;
-}
-
 // Joints from a link up to the root (none for link -1, the world).
 std::vector<int> jointsAbove(const RobotModel& m, int link) {
   std::vector<int> out;
@@ -357,8 +350,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   for (const auto& [c, i, j] : pairs) selfPairs.emplace_back(i, j);
 
   std::vector<double> reach;
-  for (const Body& b : linkBodies) reach.push_back(pointsReach(b.origin, b.bounds));
-  for (const Body& b : objectBodies) objectBodyReach.push_back(pointsReach(b.origin, b.bounds));
+  for (const Body& b : linkBodies) reach.push_back(farthestCorner(b.origin, b.bounds));
+  for (const Body& b : objectBodies) objectBodyReach.push_back(farthestCorner(b.origin, b.bounds));
   const int tool = s.endEffector;
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
     const int link = linkBodies[i].owner;

@@ -6,6 +6,7 @@
 #include <assimp/scene.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "regrasp/error.h"
@@ -16,6 +17,12 @@ Eigen::AlignedBox3d Mesh::bounds() const {
   Eigen::AlignedBox3d b;
   for (const auto& v : vertices) b.extend(v.cast<double>());
   return b;
+}
+
+double farthestCorner(const Pose& origin, const Eigen::AlignedBox3d& box) {
+  double r = 0.0;
+  for (int c = 0; c < 8; ++c) r = std::max(r, (origin * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
+  return r;
 }
 
 Eigen::AlignedBox3d Shape::localBounds() const {

@@ -8,20 +8,14 @@ namespace regrasp {
 
 namespace {
 
-// Largest distance from a link frame to any point of a geometry fixed to it.
-double geometryReach(const Geometry& g) {
-  const auto b = g.shape.localBounds();
-  double r = 0.0;
-  for (int c = 0; c < 8; ++c) r = std::max(r, (g.origin * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).norm());
-  return r;
-}
-
-// ... of its collision geometry and of the shapes the scene adds to it (a gripper the URDF lacks).
+// Largest distance from a link frame to any point of its collision geometry and of the shapes
+// the scene adds to it (a gripper the URDF lacks).
 double linkReach(const Scene& s, int link) {
+  auto reach = [](const Geometry& g) { return farthestCorner(g.origin, g.shape.localBounds()); };
   double r = 0.0;
-  for (const auto& g : s.robot.links()[link].collision) r = std::max(r, geometryReach(g));
+  for (const auto& g : s.robot.links()[link].collision) r = std::max(r, reach(g));
   for (const auto& lg : s.linkGeometries)
-    if (lg.link == link) r = std::max(r, geometryReach(lg.geometry));
+    if (lg.link == link) r = std::max(r, reach(lg.geometry));
   return r;
 }
 
@@ -115,13 +109,18 @@ bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& obje
   return false;
 }
 
-BisectionWalk::BisectionWalk(int n)
-    : n_(std::max(1, n)), unknown_(n_ - 1), state_(static_cast<std::size_t>(n_) + 1, kUnknown),
-      intervals_{{0, n_}} {
+BisectionWalk::BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n)
+    : model_(&model), a_(a), b_(b), n_(std::max(1, n)), unknown_(n_ - 1),
+      state_(static_cast<std::size_t>(n_) + 1, kUnknown), intervals_{{0, n_}} {
+  step_ = model.difference(a, b).cwiseAbs() / static_cast<double>(n_);
   intervals_.reserve(static_cast<std::size_t>(n_));
 }
 
-bool BisectionWalk::next(int& index, double& cap) {
+VectorX BisectionWalk::state(int index) const {
+  return model_->interpolate(a_, b_, static_cast<double>(index) / n_);
+}
+
+bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free) {
   while (head_ < intervals_.size()) {
     const auto [lo, hi] = intervals_[head_++];
     if (hi - lo < 2) continue;
@@ -131,48 +130,33 @@ bool BisectionWalk::next(int& index, double& cap) {
     if (state_[static_cast<std::size_t>(mid)] != kUnknown) continue;
     state_[static_cast<std::size_t>(mid)] = kChecked;
     --unknown_;
-    index = mid;
-    cap = std::max(mid - lo, hi - mid);
+    last_ = mid;
+    double proven = 0.0;
+    free = ctx.certifiedValid(state(mid), object, scope, step_, std::max(mid - lo, hi - mid), proven);
+    if (free && proven > 0.0) {
+      // The certificate covers states strictly fewer than `proven` sub-steps away.
+      const int k = std::max(0, static_cast<int>(std::ceil(proven)) - 1);
+      for (int j = std::max(1, mid - k); j <= std::min(n_ - 1, mid + k); ++j) {
+        char& st = state_[static_cast<std::size_t>(j)];
+        if (st != kUnknown) continue;
+        st = kCertified;
+        --unknown_;
+        ++ctx.counters.certifiedStates;
+      }
+    }
     return true;
   }
   return false;
 }
 
-int BisectionWalk::certify(int index, double steps) {
-  if (!(steps > 0.0)) return 0;
-  const int k = std::max(0, static_cast<int>(std::ceil(steps)) - 1);  // strictly fewer than `steps` away
-  int proven = 0;
-  for (int j = std::max(1, index - k); j <= std::min(n_ - 1, index + k); ++j) {
-    char& st = state_[static_cast<std::size_t>(j)];
-    if (st != kUnknown) continue;
-    st = kCertified;
-    ++proven;
-  }
-  unknown_ -= proven;
-  return proven;
-}
-
-VectorX subStep(const RobotModel& model, const VectorX& a, const VectorX& b, int n) {
-  return model.difference(a, b).cwiseAbs() / static_cast<double>(std::max(1, n));
-}
-
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
                   const ObjectState& object, const SegmentCheck& check) {
-  const RobotModel& m = ctx.scene().robot;
   const bool carrying = object.kind == ObjectState::Kind::Grasped && check.scope != CheckScope::RobotOnly;
-  const double length = metric.displacementBound(a, b, carrying);
-  const int n = std::max(1, static_cast<int>(std::ceil(length / check.step)));
   if (check.checkEnds && (!stateValid(ctx, a, object, check.scope) || !stateValid(ctx, b, object, check.scope)))
     return false;
-  BisectionWalk walk(n);
-  const VectorX step = subStep(m, a, b, n);
-  int index = 0;
-  double cap = 0.0, proven = 0.0;
-  while (walk.next(index, cap)) {
-    if (!ctx.certifiedValid(m.interpolate(a, b, static_cast<double>(index) / n), object, check.scope, step, cap, proven))
-      return false;
-    ctx.counters.certifiedStates += walk.certify(index, proven);
-  }
+  BisectionWalk walk(ctx.scene().robot, a, b, metric.steps(a, b, check.step, carrying));
+  for (bool free = true; walk.checkNext(ctx, object, check.scope, free);)
+    if (!free) return false;
   return true;
 }
 

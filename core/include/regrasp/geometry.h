@@ -36,6 +36,10 @@ struct Geometry {
   bool placeholder = false;  // visual mesh that could not be found: drawn as a marker
 };
 
+/// How far the farthest corner of `box` (in some shape's frame, placed by `origin`) lies from
+/// the origin of the frame `origin` maps into: the reach of a shape from its owner's frame.
+double farthestCorner(const Pose& origin, const Eigen::AlignedBox3d& box);
+
 struct MeshLoadOptions {
   Vec3 scale = Vec3::Ones();
   std::size_t maxFileBytes = 256u << 20;  // refuse larger files rather than exhaust memory

@@ -34,18 +34,19 @@ struct SegmentCheck {
   bool checkEnds = false;       // the end states are usually known to be valid already
 };
 
-/// The interior states of an n-step straight motion in bisection order (the midpoint, then the
-/// quarter points, ...: a colliding motion is rejected ~20x sooner than walking it), skipping the
-/// states a checked state's certificate (CollisionContext::certifiedValid) proves free.
+/// The interior states of the n-step straight motion a -> b in bisection order (the midpoint,
+/// then the quarter points, ...: a colliding motion is rejected ~20x sooner than walking it),
+/// each checked with a certificate (CollisionContext::certifiedValid) and skipped when an
+/// earlier one's certificate proves it free.
 class BisectionWalk {
 public:
-  explicit BisectionWalk(int n);
-  /// The next state to check and the certificate worth asking for it (sub-steps); false when
-  /// none is left.
-  bool next(int& index, double& cap);
-  /// A checked free state's certificate (sub-steps): marks the states it proves free; returns
-  /// their number.
-  int certify(int index, double steps);
+  BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
+  /// Checks the next state under `scope` and marks the states its certificate proves free
+  /// (counted in ctx.counters.certifiedStates); false when none is left. `free` is its verdict.
+  bool checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free);
+  /// Interior state `index` (1 .. steps() - 1); the last one checked is state(lastChecked()).
+  VectorX state(int index) const;
+  int lastChecked() const { return last_; }
   /// States neither checked nor proven free yet.
   int unknown() const { return unknown_; }
   /// Whether interior state `index` was proven free without a check.
@@ -54,16 +55,16 @@ public:
 
 private:
   static constexpr char kUnknown = 0, kChecked = 1, kCertified = 2;
+  const RobotModel* model_;
+  VectorX a_, b_;
+  VectorX step_;  // |b - a| / n componentwise, the short way round for continuous variables
   int n_;
   int unknown_;
+  int last_ = -1;
   std::vector<char> state_;
   std::vector<std::pair<int, int>> intervals_;
   std::size_t head_ = 0;
 };
-
-/// |b - a| / n componentwise (continuous variables the short way): the step a certificate of a
-/// state on the n-step motion a -> b is asked for.
-VectorX subStep(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
 
 /// Checks the straight joint-space segment a -> b (interpolated with RobotModel::interpolate)
 /// along a BisectionWalk: every state a step apart is checked or proven free by a certificate, so
