@@ -229,8 +229,11 @@ struct ConnectionPlanner::Impl {
     if (blocked(e) || (carrying(e) && roadmap.edge(e).carry == StaticRoadmap::Carry::Invalid))
       return kBlockedFactor * n + kRepairChecks;
     if (l == EdgeLabel::Free) return kTraversal * n;
-    double left = n;  // states still to check
-    if (progressOf[e] >= 0) left = progress[progressOf[e]].walk.unknown();
+    double left = n;  // states still to check, at the planning step
+    if (progressOf[e] >= 0) {
+      const BisectionWalk& walk = progress[progressOf[e]].walk;
+      left = n * walk.unknown() / std::max(1.0, walk.steps() - 1.0);
+    }
     return kTraversal * n + price(e) * left;
   }
   /// Admissible A* heuristic: kTraversal per state of the fewest states any path to the goal
@@ -350,8 +353,23 @@ struct ConnectionPlanner::Impl {
       scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
     progressOf[e] = static_cast<int>(progress.size());
-    progress.push_back(
-        {BisectionWalk(world.scene().robot, qa, qb, segmentSteps(motion, qa, qb, object, settings.stepSize)), scope});
+    progress.push_back({BisectionWalk(world.scene().robot, qa, qb, segmentSteps(motion, qa, qb, object, resolution(e))),
+                        scope});
+  }
+
+  /// A query edge is a new motion that ends up in the returned path unless it is refuted, so
+  /// when the query wants its path valid at the validator's resolution, it is labelled there at
+  /// once: a free label then needs no second pass. Roadmap edges keep the planning step (their
+  /// robot part is settled there once per scene) and are re-checked only on the solution.
+  double resolution(int e) const {
+    return isQueryEdge(e) && query->validatorResolution ? kValidationResolution * settings.stepSize
+                                                        : settings.stepSize;
+  }
+  /// Edge e (a -> b or b -> a), free at the planning step, is free at the validator's resolution.
+  bool fineEdge(int e) {
+    if (isQueryEdge(e) && query->validatorResolution) return true;  // labelled there
+    const auto [a, b] = ends(e);
+    return fine(vertex(a), vertex(b));
   }
 
   /// Checks up to `count` more states of edge e; settles it when one fails or none is left.
@@ -439,11 +457,6 @@ struct ConnectionPlanner::Impl {
     const std::vector<int> vertices{startNode(), es, eg, goalNode()};
     const std::vector<int> edges{edgeTo(startNode(), es), edgeTo(es, eg), edgeTo(eg, goalNode())};
     if (std::find(edges.begin(), edges.end(), -1) != edges.end() || !labelPath(vertices, edges)) return false;
-    for (int i = 0; i < 3; ++i)
-      if (!fine(vertex(vertices[i]), vertex(vertices[i + 1]))) {
-        settle(edges[i], false);
-        return false;
-      }
     result.path = {vertex(startNode()), vertex(es), vertex(eg), vertex(goalNode())};
     result.status = ConnectionStatus::Solved;
     return true;
@@ -472,7 +485,7 @@ struct ConnectionPlanner::Impl {
       const int k = static_cast<int>(edges.size());
       for (int i = 0; i < k && !failed;) {
         if (!blocked(edges[i])) {
-          if (!fine(vertex(vertices[i]), vertex(vertices[i + 1]))) {
+          if (!fineEdge(edges[i])) {
             settle(edges[i], false);  // free at the planning step only: repaired like any other
             failed = true;
             break;
@@ -562,7 +575,6 @@ struct ConnectionPlanner::Impl {
     if (escapeRoute()) return finish();
     beginEdge(direct);
     advanceEdge(direct, std::numeric_limits<std::size_t>::max());
-    if (edgeLabel[direct] == EdgeLabel::Free && !fine(from, to)) edgeLabel[direct] = EdgeLabel::Blocked;
     if (edgeLabel[direct] == EdgeLabel::Free) {
       result.path = {from, to};
       result.status = ConnectionStatus::Solved;
