@@ -1,5 +1,6 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +86,55 @@ TEST(Collision, SegmentDistanceMatchesDenseSampling) {
     EXPECT_LE(exact, sampled + 1e-12) << "trial " << trial;
     EXPECT_GE(exact, sampled - 0.02) << "trial " << trial;  // grid points 1/200 apart on segments under 3.5 long
   }
+}
+
+TEST(Collision, BoxSeparationBoundsTheDistanceAndIsOftenExact) {
+  // Random boxes in random poses, some turned by a quarter turn about one axis so that faces
+  // are parallel (as a gripper's fingers and a bar often are), against FCL's GJK distance.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.02, 0.6);
+  auto pose = [&](bool aligned) {
+    Pose t = Pose::Identity();
+    t.translation() = Vec3(u(rng), u(rng), u(rng)) * 0.7;
+    if (aligned) t.linear() = Eigen::AngleAxisd(0.5 * kPi * std::round(2.0 * u(rng)), Vec3::UnitZ()).toRotationMatrix();
+    else t.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    return t;
+  };
+  int separated = 0, overlapping = 0, positive = 0, exact[2] = {0, 0}, separatedOf[2] = {0, 0};
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Vec3 sa(size(rng), size(rng), size(rng)), sb(size(rng), size(rng), size(rng));
+    const bool aligned = trial % 2 == 0;
+    const Pose ta = pose(aligned), tb = pose(aligned);
+    // Bounds off centre, as a mesh piece's are: the box is the bounds, wherever they sit.
+    const Vec3 offset = trial % 3 == 0 ? Vec3(0.1, -0.05, 0.02) : Vec3::Zero();
+    const Eigen::AlignedBox3d ba(offset - 0.5 * sa, offset + 0.5 * sa), bb(-0.5 * sb, 0.5 * sb);
+    Pose ca = ta;
+    ca.translation() = ta * offset;
+    fcl::CollisionObjectd a(std::make_shared<fcl::Boxd>(sa), ca), b(std::make_shared<fcl::Boxd>(sb), tb);
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    fcl::collide(&a, &b, creq, cres);
+    const double bound = boxSeparation(ba, ta, bb, tb);
+    if (cres.isCollision()) {
+      ++overlapping;
+      EXPECT_LE(bound, 1e-9) << "trial " << trial;
+      continue;
+    }
+    fcl::DistanceRequestd dreq;
+    fcl::DistanceResultd dres;
+    fcl::distance(&a, &b, dreq, dres);
+    ++separated;
+    ++separatedOf[aligned];
+    EXPECT_LE(bound, dres.min_distance + 1e-6) << "trial " << trial;
+    if (bound > dres.min_distance - 1e-5) ++exact[aligned];
+    if (bound > 0.5 * dres.min_distance) ++positive;  // at least half the distance
+  }
+  EXPECT_GT(separated, 1000);
+  EXPECT_GT(overlapping, 100);
+  // Faces or edges closest: the bound is the distance. Corners closest: it is lower.
+  EXPECT_GT(exact[0], separatedOf[0] / 4);
+  EXPECT_GT(exact[1], separatedOf[1] / 4);
+  EXPECT_GT(positive, separated * 9 / 10);
 }
 
 TEST(Collision, CapsuleCullingAgreesWithPlainFcl) {

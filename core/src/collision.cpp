@@ -287,6 +287,31 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
   return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
 }
 
+double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb) {
+  // Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
+  // length (the separation along the unit axis). Edge pairs that are nearly parallel are skipped:
+  // their axis is ill-defined, and a skipped axis only loosens the bound.
+  const Vec3 ea = 0.5 * a.sizes(), eb = 0.5 * b.sizes();
+  const Eigen::Matrix3d R = ta.linear().transpose() * tb.linear();
+  const Vec3 t = ta.linear().transpose() * (tb * b.center() - ta * a.center());
+  const Eigen::Matrix3d absR = R.cwiseAbs();
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) best = std::max(best, std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)));
+  for (int j = 0; j < 3; ++j) best = std::max(best, std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]));
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const double length = std::sqrt(std::max(0.0, 1.0 - R(i, j) * R(i, j)));
+      if (length < 1e-6) continue;
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ea[i1] * absR(i2, j) + ea[i2] * absR(i1, j);
+      const double rb = eb[j1] * absR(i, j2) + eb[j2] * absR(i, j1);
+      best = std::max(best, (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length);
+    }
+  }
+  return best;
+}
+
 CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
   const Scene& s = *scene_;
   const RobotModel& m = s.robot;
@@ -449,6 +474,8 @@ constexpr double kDistanceSlack = 1e-5;
 
 // Gaps worth an fcl::distance call: between primitives GJK takes about a microsecond; on the
 // convex pieces of a mesh it scans every vertex (KR5: 3x the plan's time for its certificates).
+// Two boxes are not refined past their separating axes (boxSeparation), which give their
+// distance whenever faces or edges are closest, as a finger's face beside a bar's.
 bool cheapDistance(const fcl::CollisionGeometry<double>& g) {
   const fcl::NODE_TYPE t = g.getNodeType();
   return t == fcl::GEOM_BOX || t == fcl::GEOM_SPHERE || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CAPSULE;
@@ -501,8 +528,12 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
     }
   }
   if (gap < need) {
-    const bool refine = cheapDistance(*body(kindA, a).geometry) && cheapDistance(*body(kindB, b).geometry);
-    pending_.push_back({object(kindA, a), object(kindB, b), shrink, gap, refine});
+    const fcl::CollisionGeometry<double>& ga = *body(kindA, a).geometry;
+    const fcl::CollisionGeometry<double>& gb = *body(kindB, b).geometry;
+    const bool refine = cheapDistance(ga) && cheapDistance(gb) &&
+                        !(ga.getNodeType() == fcl::GEOM_BOX && gb.getNodeType() == fcl::GEOM_BOX);
+    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, gap,
+                        false, refine});
   }
   return true;
 }
@@ -612,8 +643,14 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       std::size_t best = 0;
       for (std::size_t k = 1; k < left; ++k)
         if (ratio(pending_[k]) < ratio(pending_[best])) best = k;
-      const Pending p = pending_[best];
+      Pending& p = pending_[best];
       if (ratio(p) >= steps) break;
+      if (!p.boxed) {  // the boxes' separation first: a few dozen flops, where GJK iterates
+        p.boxed = true;
+        p.gap = std::max(p.gap, boxSeparation(*p.boundsA, p.a->getTransform(), *p.boundsB, p.b->getTransform()));
+        ++left;  // the pair stays pending, with its new bound
+        continue;
+      }
       if (!p.refine) {  // its bound is final, and every other one is larger
         steps = ratio(p);
         break;

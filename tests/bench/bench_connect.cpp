@@ -99,12 +99,14 @@ void BM_LabelledRoadmapQuery(benchmark::State& state) {
   ConnectCage& f = cage();
   std::size_t i = 0;
   std::uint64_t checks = 0;
+  const std::uint64_t distances0 = f.ctx.counters.distanceQueries;
   for (auto _ : state) {
     const ConnectionResult r = f.planner->plan(f.queries[i++ % f.queries.size()].query, f.ctx, StopCondition());
     checks += r.checks;
     benchmark::DoNotOptimize(r);
   }
   state.counters["checks/query"] = double(checks) / double(state.iterations());
+  state.counters["distances/query"] = double(f.ctx.counters.distanceQueries - distances0) / double(state.iterations());
 }
 BENCHMARK(BM_LabelledRoadmapQuery)->Unit(benchmark::kMillisecond);
 

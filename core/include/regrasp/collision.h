@@ -87,6 +87,12 @@ struct CollisionCounters {
 /// Squared distance between segments p1-q1 and p2-q2 (either may be a point).
 double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2);
 
+/// Largest separation of two oriented boxes (local bounds `a`, `b` placed by `ta`, `tb`) along the
+/// 15 axes of the separating-axis test: a lower bound of the distance between anything the boxes
+/// contain, exact when the closest features are a face and anything, or two edges; <= 0 when the
+/// boxes overlap.
+double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb);
+
 /// Per-thread mutable collision state: FCL objects, kinematic buffers, counters.
 class CollisionContext {
 public:
@@ -106,8 +112,9 @@ public:
   bool objectValid(const VectorX& q, const ObjectState& object);
   /// Validity under `scope`, with a certificate when q is free: every q + t * dq with |t| <
   /// `steps` (in [0, cap]) and |dq| = `step` componentwise is free for the same pairs. It is the
-  /// smallest over pairs of gap / (pair arms . step); gaps come from boxes and capsules, and from
-  /// fcl::distance for the pairs of primitives that would otherwise hold it below `cap`. One check.
+  /// smallest over pairs of gap / (pair arms . step); gaps come from world boxes and capsules,
+  /// then, for the pairs that would otherwise hold it below `cap`, from the separating axes of the
+  /// geometries' oriented bounds and (primitives other than two boxes) fcl::distance. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
                       double& steps);
 
@@ -143,7 +150,10 @@ private:
   struct Pending {                  // a pair whose gap bound holds the certificate below steps_
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
+    const Eigen::AlignedBox3d* boundsA;  // local bounds of the two geometries
+    const Eigen::AlignedBox3d* boundsB;
     double shrink, gap;
+    bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
   };
   std::vector<Pending> pending_;
