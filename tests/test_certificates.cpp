@@ -7,6 +7,7 @@
 #include <random>
 
 #include "regrasp/collision.h"
+#include "regrasp/kinematics.h"
 #include "regrasp/motion.h"
 #include "test_support.h"
 
@@ -132,6 +133,60 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
   EXPECT_GT(tightest, 0.5);
 }
 
+TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
+  // After t steps dq, a body's corners (and a held object's) have moved at most v t + rho S t^2:
+  // v from the link velocities at the start, S = arms . |dq|, rho = rotationWeights . |dq|.
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  ASSERT_TRUE(world.localModel);
+  const RobotModel& m = scene->robot;
+  KinematicsData ka(m), kb(m);
+  std::vector<Vec3> angular, linear;
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Pose held = scene->tool * heldPose(*scene, 0);
+  double heldReach = 0.0;
+  for (double r : world.objectBodyReach) heldReach = std::max(heldReach, held.translation().norm() + r);
+  double tightest = 0.0;
+  int tighter = 0, cases = 0;  // where the local model bounds below the lever arms
+  for (int trial = 0; trial < 200; ++trial) {
+    const VectorX a = uniform(m, rng);
+    VectorX dq(m.dof());
+    for (int i = 0; i < m.dof(); ++i) dq[i] = 0.004 * n(rng);
+    forwardKinematics(m, scene->robotBase, a, ka);
+    linkVelocities(m, ka, dq, angular, linear);
+    const double rho = world.rotationWeights.dot(dq.cwiseAbs());
+    for (double t : {1.0, 3.0, 10.0, 30.0}) {
+      forwardKinematics(m, scene->robotBase, a + t * dq, kb);
+      auto check = [&](const std::vector<Vec3>& pa, const std::vector<Vec3>& pb, double v, double S, const std::string& what) {
+        const double bound = v * t + rho * S * t * t;
+        ++cases;
+        tighter += bound < S * t;
+        for (std::size_t c = 0; c < pa.size(); ++c) {
+          const double moved = (pb[c] - pa[c]).norm();
+          EXPECT_LE(moved, bound + 1e-9) << what << ", trial " << trial << ", t = " << t;
+          if (bound > 1e-6) tightest = std::max(tightest, moved / bound);
+        }
+      };
+      for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+        const auto& body = world.linkBodies[i];
+        const int l = body.owner;
+        check(corners(ka.linkPoses[l] * body.origin, body.bounds), corners(kb.linkPoses[l] * body.origin, body.bounds),
+              linear[l].norm() + angular[l].norm() * world.bodyReach[i], world.bodyArms[i].dot(dq.cwiseAbs()),
+              "body " + std::to_string(i));
+      }
+      const int ee = scene->endEffector;
+      for (const auto& body : world.objectBodies)
+        check(corners(ka.linkPoses[ee] * held * body.origin, body.bounds), corners(kb.linkPoses[ee] * held * body.origin, body.bounds),
+              linear[ee].norm() + angular[ee].norm() * heldReach,
+              world.heldWorldBase.dot(dq.cwiseAbs()) + heldReach * world.heldWorldRot.dot(dq.cwiseAbs()), "held object");
+    }
+  }
+  EXPECT_GT(tightest, 0.5);        // not vacuous: some motion comes within 2x of its bound
+  EXPECT_GT(tighter, cases / 4);   // and the model is often the tighter bound
+}
+
 TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
   const RobotModel& m = scene->robot;
   const std::vector<std::pair<ObjectState, CheckScope>> cases{
@@ -152,7 +207,7 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
     const bool carrying = object.kind == ObjectState::Kind::Grasped;
     dir *= 0.01 / metric->displacementBound(VectorX::Zero(m.dof()), dir, carrying);
     double steps = 0.0;
-    if (!ctx->certifiedValid(q, object, scope, dir.cwiseAbs(), 40.0, steps)) continue;
+    if (!ctx->certifiedValid(q, object, scope, dir, 40.0, steps)) continue;
     EXPECT_LE(steps, 40.0);
     ++certified;
     wide += steps >= 3.0;

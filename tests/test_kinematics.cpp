@@ -84,6 +84,28 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(Kinematics, LinkVelocitiesAreTheJacobiansTimesTheMotion) {
+  // The arm and the mobile arm (planar base); a random motion dq at random states.
+  for (const RobotModel& m : {arm(), RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {})}) {
+    KinematicsData d(m);
+    std::mt19937_64 rng(14);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::vector<Vec3> angular, linear;
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorX q = randomConfig(m, rng);
+      VectorX dq(m.dof());
+      for (int v = 0; v < m.dof(); ++v) dq[v] = n(rng);
+      forwardKinematics(m, Pose::Identity(), q, d);
+      linkVelocities(m, d, dq, angular, linear);
+      for (std::size_t l = 0; l < m.links().size(); ++l) {
+        const Eigen::Matrix<double, 6, 1> twist = linkJacobian(m, d, static_cast<int>(l)) * dq;
+        EXPECT_LT((twist.head<3>() - linear[l]).norm(), 1e-9) << m.links()[l].name;
+        EXPECT_LT((twist.tail<3>() - angular[l]).norm(), 1e-9) << m.links()[l].name;
+      }
+    }
+  }
+}
+
 TEST(Kinematics, PlanarBaseJacobianMatchesFiniteDifferences) {
   RobotModel m = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
   KinematicsData d(m), d2(m);

@@ -374,8 +374,20 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   std::stable_sort(pairs.begin(), pairs.end());
   for (const auto& [c, i, j] : pairs) selfPairs.emplace_back(i, j);
 
-  std::vector<double> reach;
+  std::vector<double>& reach = bodyReach;
   for (const Body& b : linkBodies) reach.push_back(farthestCorner(b.origin, b.bounds));
+  rotationWeights = VectorX::Zero(m.dof());
+  localModel = true;
+  for (std::size_t ji = 0; ji < m.joints().size(); ++ji) {
+    const Joint& j = m.joints()[ji];
+    int var = j.firstVariable;
+    double scale = 1.0;
+    if (j.mimicJoint >= 0) std::tie(var, scale) = m.mimicSource(static_cast<int>(ji));
+    if (var < 0) continue;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous) rotationWeights[var] += std::abs(scale);
+    if (j.type == JointType::Planar) rotationWeights[var + 2] += 1.0;
+    if (j.type == JointType::Floating) localModel = false;
+  }
   for (const Body& b : objectBodies) objectBodyReach.push_back(farthestCorner(b.origin, b.bounds));
   const int tool = s.endEffector;
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
@@ -446,6 +458,7 @@ CollisionContext::CollisionContext(const CollisionWorld& world) : world_(world),
   linkWorldBounds_.resize(world.linkBodies.size());
   objectWorldBounds_.resize(world.objectBodies.size());
   bodyShrink_.resize(world.linkBodies.size());
+  bodySpeed_.assign(world.linkBodies.size(), -1.0);
 }
 
 CollisionContext::~CollisionContext() = default;
@@ -462,6 +475,9 @@ void CollisionContext::updateRobot(const VectorX& q) {
 }
 
 namespace {
+
+// A speed computed in floating point, nudged up so that rounding cannot make it too small.
+double speedBound(double v) { return v * (1.0 + 1e-9) + 1e-12; }
 
 // Squared distance between two boxes: its root bounds the distance of anything they contain.
 double boxGapSquared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
@@ -481,11 +497,25 @@ bool cheapDistance(const fcl::CollisionGeometry<double>& g) {
   return t == fcl::GEOM_BOX || t == fcl::GEOM_SPHERE || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CAPSULE;
 }
 
+// Steps a gap lasts when it shrinks by at most `shrink` per step, and, with a local model
+// (speed >= 0), by at most speed t + quad t^2 after t steps: the larger of the two roots.
+double gapSteps(double gap, double shrink, double speed, double quad) {
+  double steps = gap / shrink;
+  if (speed >= 0.0) {
+    const double root = speed + std::sqrt(speed * speed + 4.0 * quad * gap);
+    steps = std::max(steps, root > 0.0 ? 2.0 * gap / root : std::numeric_limits<double>::infinity());
+  }
+  return steps;
+}
+
 }  // namespace
 
 bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                                const Eigen::AlignedBox3d& boxB, double shrink) {
-  const double need = shrink * steps_;  // a gap this large cannot lower the certificate
+                                const Eigen::AlignedBox3d& boxB, double shrink, double speed) {
+  const double quad = speed >= 0.0 ? rho_ * shrink : 0.0;
+  // A gap this large cannot lower the certificate.
+  double need = shrink * steps_;
+  if (speed >= 0.0) need = std::min(need, (speed + quad * steps_) * steps_);
   const bool overlap = boxA.intersects(boxB);
   if (!overlap && need <= 0.0) return true;
   double gap = 0.0;
@@ -532,8 +562,8 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
     const fcl::CollisionGeometry<double>& gb = *body(kindB, b).geometry;
     const bool refine = cheapDistance(ga) && cheapDistance(gb) &&
                         !(ga.getNodeType() == fcl::GEOM_BOX && gb.getNodeType() == fcl::GEOM_BOX);
-    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, gap,
-                        false, refine});
+    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, speed,
+                        gap, gapSteps(gap, shrink, speed, quad), false, refine});
   }
   return true;
 }
@@ -541,7 +571,8 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
 bool CollisionContext::robotPairsFree() {
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) bodyShrink_[i] = shrink(world_.bodyArms[i]);
   for (const auto& [i, o] : world_.envPairs)
-    if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i]))
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
+                  bodySpeed_[i]))
       return false;
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
@@ -569,17 +600,24 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     for (double r : world_.objectBodyReach) reach = std::max(reach, offset + r);
   }
   const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
+  double heldSpeed = -1.0;  // of the held object's points, with the local model
+  if (grasped && steps_ > 0.0 && world_.localModel) {
+    const int ee = world_.scene().endEffector;
+    heldSpeed = speedBound(linkLinear_[ee].norm() + linkAngular_[ee].norm() * reach);
+  }
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i)
     bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);
     for (std::size_t o = 0; o < obstacleObjects_.size(); ++o)
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, static_cast<int>(o), world_.obstacleWorldBounds[o],
-                    toStatic))
+                    toStatic, heldSpeed))
         return false;
     for (std::size_t i = 0; i < linkObjects_.size(); ++i) {
       if (grasped && world_.gripperBody[i]) continue;  // the fingers hold the object
-      if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i]))
+      // A link against the resting object moves at its own speed; a held object moves with it.
+      if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i],
+                    grasped ? -1.0 : bodySpeed_[i]))
         return false;
     }
   }
@@ -626,7 +664,16 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   ++counters.checks;
   updateRobot(q);
   steps_ = std::max(0.0, cap);
-  step_ = &step;
+  absStep_ = step.cwiseAbs();
+  std::fill(bodySpeed_.begin(), bodySpeed_.end(), -1.0);
+  if (steps_ > 0.0 && world_.localModel) {
+    rho_ = world_.rotationWeights.dot(absStep_);
+    linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_);
+    for (std::size_t i = 0; i < world_.linkBodies.size(); ++i) {
+      const int l = world_.linkBodies[i].owner;
+      bodySpeed_[i] = speedBound(linkLinear_[l].norm() + linkAngular_[l].norm() * world_.bodyReach[i]);
+    }
+  }
   pending_.clear();
   bool free = true;
   if (scope != CheckScope::ObjectOnly) free = robotPairsFree();
@@ -636,36 +683,40 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     // Boxes and capsules gave each pending pair a lower bound of its gap. Refining them from the
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
-    auto ratio = [](const Pending& p) { return p.gap / p.shrink; };
+    const auto relast = [&](Pending& p) {
+      p.steps = gapSteps(p.gap, p.shrink, p.speed, p.speed >= 0.0 ? rho_ * p.shrink : 0.0);
+    };
     steps = steps_;
     for (std::size_t left = pending_.size(); left > 0; --left) {
       // The pending pair with the tightest bound (a few are refined, so no full sort).
       std::size_t best = 0;
       for (std::size_t k = 1; k < left; ++k)
-        if (ratio(pending_[k]) < ratio(pending_[best])) best = k;
+        if (pending_[k].steps < pending_[best].steps) best = k;
       Pending& p = pending_[best];
-      if (ratio(p) >= steps) break;
+      if (p.steps >= steps) break;
       if (!p.boxed) {  // the boxes' separation first: a few dozen flops, where GJK iterates
         p.boxed = true;
         p.gap = std::max(p.gap, boxSeparation(*p.boundsA, p.a->getTransform(), *p.boundsB, p.b->getTransform()));
+        relast(p);
         ++left;  // the pair stays pending, with its new bound
         continue;
       }
       if (!p.refine) {  // its bound is final, and every other one is larger
-        steps = ratio(p);
+        steps = p.steps;
         break;
       }
       ++counters.distanceQueries;
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;
       fcl::distance(p.a, p.b, request, result);
-      steps = std::min(steps, std::max(p.gap, result.min_distance - kDistanceSlack) / p.shrink);
+      p.gap = std::max(p.gap, result.min_distance - kDistanceSlack);
+      relast(p);
+      steps = std::min(steps, p.steps);
       pending_[best] = pending_[left - 1];
     }
     steps = std::max(0.0, steps);
   }
   steps_ = 0.0;
-  step_ = nullptr;
   return free;
 }
 

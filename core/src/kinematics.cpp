@@ -150,6 +150,55 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
   return J;
 }
 
+void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
+                    std::vector<Vec3>& linear) {
+  const auto& joints = model.joints();
+  angular.assign(model.links().size(), Vec3::Zero());
+  linear.assign(model.links().size(), Vec3::Zero());
+  for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
+    const Joint& j = joints[ji];
+    const Vec3 origin = data.linkPoses[j.childLink].translation();
+    Vec3 w = angular[j.parentLink];
+    Vec3 v = linear[j.parentLink] + w.cross(origin - data.linkPoses[j.parentLink].translation());
+    int var = j.firstVariable;
+    double scale = 1.0;
+    if (j.mimicJoint >= 0) std::tie(var, scale) = model.mimicSource(static_cast<int>(ji));
+    const Pose& f = data.jointFrames[ji];
+    if (var >= 0) {
+      switch (j.type) {
+        case JointType::Fixed: break;
+        case JointType::Revolute:
+        case JointType::Continuous: {
+          const Vec3 axis = scale * dq[var] * (f.linear() * j.axis);
+          w += axis;
+          v += axis.cross(origin - f.translation());
+          break;
+        }
+        case JointType::Prismatic: v += scale * dq[var] * (f.linear() * j.axis); break;
+        case JointType::Planar: {
+          const Mat3 r = f.linear() * planarFrame(j);
+          v += dq[var] * r.col(0) + dq[var + 1] * r.col(1);  // the turn is about the child's origin
+          w += dq[var + 2] * r.col(2);
+          break;
+        }
+        case JointType::Floating: {
+          const Mat3 r = f.linear();
+          const Pose& child = data.linkPoses[j.childLink];
+          for (int k = 0; k < 3; ++k) v += dq[var + k] * r.col(k);
+          const Vec3 rpy = rpyFromRotation(r.transpose() * child.linear());
+          const Mat3 rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
+          const Mat3 ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
+          w += dq[var + 3] * (r * rz * ry * Vec3::UnitX()) + dq[var + 4] * (r * rz * Vec3::UnitY()) +
+               dq[var + 5] * (r * Vec3::UnitZ());
+          break;
+        }
+      }
+    }
+    angular[j.childLink] = w;
+    linear[j.childLink] = v;
+  }
+}
+
 namespace {
 
 std::vector<int> solvedVariables(const RobotModel& model, const IkRequest& r) {

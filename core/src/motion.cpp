@@ -112,7 +112,7 @@ bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& obje
 BisectionWalk::BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n)
     : model_(&model), a_(a), b_(b), n_(std::max(1, n)), unknown_(n_ - 1),
       state_(static_cast<std::size_t>(n_) + 1, kUnknown), intervals_{{0, n_}} {
-  step_ = model.difference(a, b).cwiseAbs() / static_cast<double>(n_);
+  step_ = model.difference(a, b) / static_cast<double>(n_);
   intervals_.reserve(static_cast<std::size_t>(n_));
 }
 

@@ -257,19 +257,26 @@ TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
   // Without Type1 (CG∩CP) expansions every component is joined by transit/transfer tests
   // alone: the paper's Figure 10 says it still works, at a higher cost.
   auto s = scene("cage");
-  auto solve = [&](double alpha) {
+  auto solve = [&](double alpha, std::uint64_t seed) {
     PlannerSettings p = s->planner;
-    p.seed = 1;
+    p.seed = seed;
     p.alpha = alpha;
     p.timeLimit = 300;
     ManipulationPlanner planner(s, p);
     return planner.solve(StopCondition());
   };
-  const PlanResult zero = solve(0.0), ninety = solve(0.9);
-  ASSERT_TRUE(zero.solved) << zero.status << ": " << zero.reason;
-  ASSERT_TRUE(ninety.solved) << ninety.status << ": " << ninety.reason;
-  EXPECT_TRUE(PathValidator(s).validate(zero).valid);
-  EXPECT_GE(zero.path.regrasps(), 3);
-  // Iterations count expansions, which the check budgets make machine-independent.
-  EXPECT_GT(zero.stats["iterations"].get<int>(), ninety.stats["iterations"].get<int>());
+  // Iterations count expansions, which the check budgets make machine-independent. One seed can
+  // go either way (seed 1: 65 at alpha 0 against 70 at 0.9); over six the gap is wide (450
+  // against 304 once certificates had their local model).
+  int zeroIterations = 0, ninetyIterations = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const PlanResult zero = solve(0.0, seed), ninety = solve(0.9, seed);
+    ASSERT_TRUE(zero.solved) << "seed " << seed << ": " << zero.status << ": " << zero.reason;
+    ASSERT_TRUE(ninety.solved) << "seed " << seed << ": " << ninety.status << ": " << ninety.reason;
+    EXPECT_TRUE(PathValidator(s).validate(zero).valid) << "seed " << seed;
+    EXPECT_GE(zero.path.regrasps(), 3) << "seed " << seed;
+    zeroIterations += zero.stats["iterations"].get<int>();
+    ninetyIterations += ninety.stats["iterations"].get<int>();
+  }
+  EXPECT_GT(zeroIterations, ninetyIterations);
 }

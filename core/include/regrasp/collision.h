@@ -70,6 +70,14 @@ public:
   std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
   VectorX heldWorldBase, heldWorldRot;             // the held object against the obstacles
   std::vector<double> objectBodyReach;             // per objectBody: farthest point from the object frame
+  // The local model of a certificate (CollisionContext::certifiedValid) for pairs with something
+  // static: after t steps a body's points have moved at most v t + rho S t^2, v its points'
+  // speed at the checked state, S = arms . |dq| and rho = rotationWeights . |dq| (each entry of the
+  // Hessian of a point's position is at most a lever arm, and vanishes unless a rotation is
+  // above). Not used with a floating joint, whose Euler-angle rates break that bound.
+  std::vector<double> bodyReach;                   // per linkBody: farthest point from its link's frame
+  VectorX rotationWeights;                         // per variable: rotations it drives (|mimic scale|)
+  bool localModel = false;
 
 private:
   std::shared_ptr<const Scene> scene_;
@@ -110,9 +118,10 @@ public:
   bool robotValid(const VectorX& q);
   /// Only the pairs involving the object (object/robot, object/obstacles). One check.
   bool objectValid(const VectorX& q, const ObjectState& object);
-  /// Validity under `scope`, with a certificate when q is free: every q + t * dq with |t| <
-  /// `steps` (in [0, cap]) and |dq| = `step` componentwise is free for the same pairs. It is the
-  /// smallest over pairs of gap / (pair arms . step); gaps come from world boxes and capsules,
+  /// Validity under `scope`, with a certificate when q is free: every q + t * step with |t| <
+  /// `steps` (in [0, cap]) is free for the same pairs. It is the smallest over pairs of how many
+  /// steps their gap lasts: gap / (pair arms . |step|), or, for a pair with something static, more
+  /// when the points' speed at q says so (CollisionWorld::localModel); gaps come from world boxes and capsules,
   /// then, for the pairs that would otherwise hold it below `cap`, from the separating axes of the
   /// geometries' oriented bounds and (primitives other than two boxes) fcl::distance. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
@@ -136,9 +145,11 @@ private:
   bool objectPairsFree(const ObjectState& object);
   /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
   /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_.
+  /// `speed`: when one of the two is static, how fast (m per step) the other's points move at
+  /// this state (the local model); < 0 otherwise.
   bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                const Eigen::AlignedBox3d& boxB, double shrink);
-  double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(*step_) : 0.0; }
+                const Eigen::AlignedBox3d& boxB, double shrink, double speed = -1.0);
+  double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> linkObjects_, obstacleObjects_,
@@ -146,13 +157,17 @@ private:
   std::vector<Eigen::AlignedBox3d> linkWorldBounds_, objectWorldBounds_;
   std::string lastCollision_;
   double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
-  const VectorX* step_ = nullptr;   // |dq| of one step while certifying
+  VectorX absStep_;                 // |dq| of one step while certifying
+  double rho_ = 0.0;                // rotationWeights . |dq|, with the local model
+  std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
+  std::vector<double> bodySpeed_;   // per linkBody: how fast its points move (m per step), or -1
   struct Pending {                  // a pair whose gap bound holds the certificate below steps_
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
     const Eigen::AlignedBox3d* boundsA;  // local bounds of the two geometries
     const Eigen::AlignedBox3d* boundsB;
-    double shrink, gap;
+    double shrink, speed, gap;
+    double steps;                   // how long gap lasts (gapSteps)
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
   };

@@ -25,6 +25,12 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
                                                       const KinematicsData& data, int link,
                                                       const Pose& tip = Pose::Identity());
 
+/// Velocity of every link for the joint-space velocity dq (world frame): `angular[l]` and the
+/// velocity `linear[l]` of the link frame's origin. Requires forwardKinematics first; the same
+/// columns as linkJacobian, summed down the tree in one pass.
+void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
+                    std::vector<Vec3>& linear);
+
 struct IkRequest {
   int link = -1;                 // end-effector link
   Pose tip = Pose::Identity();   // tool frame on that link

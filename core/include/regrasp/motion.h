@@ -57,7 +57,7 @@ private:
   static constexpr char kUnknown = 0, kChecked = 1, kCertified = 2;
   const RobotModel* model_;
   VectorX a_, b_;
-  VectorX step_;  // |b - a| / n componentwise, the short way round for continuous variables
+  VectorX step_;  // (b - a) / n, the short way round for continuous variables
   int n_;
   int unknown_;
   int last_ = -1;
