@@ -134,8 +134,10 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
 }
 
 TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
-  // After t steps dq, a body's corners (and a held object's) have moved at most v t + rho S t^2:
-  // v from the link velocities at the start, S = arms . |dq|, rho = rotationWeights . |dq|.
+  // Where one body of a pair is fixed to their common ancestor, the other's corners move in its
+  // frame by at most v t + rho S t^2 after t steps dq: v from the link velocities at the start,
+  // S the pair's arms . |dq|, rho the rotations between them . |dq|. Every kind of pair: links
+  // against the world, self pairs, a held object against the world and against each link.
   auto scene = bundled(GetParam());
   if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
   const CollisionWorld world(scene);
@@ -145,44 +147,61 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   std::vector<Vec3> angular, linear;
   std::mt19937_64 rng(6);
   std::normal_distribution<double> n(0.0, 1.0);
+  const int ee = scene->endEffector;
   const Pose held = scene->tool * heldPose(*scene, 0);
   double heldReach = 0.0;
   for (double r : world.objectBodyReach) heldReach = std::max(heldReach, held.translation().norm() + r);
+  // Corners of a side of a pair in the world: link body i, or the held object (-1), or none (-2).
+  auto sideCorners = [&](const KinematicsData& k, int body) {
+    std::vector<Vec3> out;
+    if (body >= 0) return corners(k.linkPoses[world.linkBodies[body].owner] * world.linkBodies[body].origin, world.linkBodies[body].bounds);
+    if (body == -1)
+      for (const auto& b : world.objectBodies)
+        for (const Vec3& p : corners(k.linkPoses[ee] * held * b.origin, b.bounds)) out.push_back(p);
+    return out;
+  };
+  auto sideLink = [&](int body) { return body >= 0 ? world.linkBodies[body].owner : body == -1 ? ee : 0; };
+  auto sideReach = [&](int body) { return body >= 0 ? world.bodyReach[body] : body == -1 ? heldReach : 0.0; };
   double tightest = 0.0;
-  int tighter = 0, cases = 0;  // where the local model bounds below the lever arms
-  for (int trial = 0; trial < 200; ++trial) {
+  int tighter = 0, cases = 0, kinds[4] = {0, 0, 0, 0};  // where the model bounds below the lever arms
+  for (int trial = 0; trial < 100; ++trial) {
     const VectorX a = uniform(m, rng);
     VectorX dq(m.dof());
     for (int i = 0; i < m.dof(); ++i) dq[i] = 0.004 * n(rng);
+    const VectorX step = dq.cwiseAbs();
     forwardKinematics(m, scene->robotBase, a, ka);
     linkVelocities(m, ka, dq, angular, linear);
-    const double rho = world.rotationWeights.dot(dq.cwiseAbs());
     for (double t : {1.0, 3.0, 10.0, 30.0}) {
       forwardKinematics(m, scene->robotBase, a + t * dq, kb);
-      auto check = [&](const std::vector<Vec3>& pa, const std::vector<Vec3>& pb, double v, double S, const std::string& what) {
-        const double bound = v * t + rho * S * t * t;
+      auto check = [&](int kind, const CollisionWorld::LocalMotion& local, int first, int second, double S) {
+        if (local.moving < 0) return;
+        ++kinds[kind];
+        const int moving = local.moving == 0 ? first : second, anchor = local.moving == 0 ? second : first;
+        const int lm = sideLink(moving), la = sideLink(anchor);
+        const Vec3 d = ka.linkPoses[lm].translation() - ka.linkPoses[la].translation();
+        const double v = (linear[lm] - linear[la] - angular[la].cross(d)).norm() +
+                         (angular[lm] - angular[la]).norm() * sideReach(moving);
+        const double bound = v * t + local.rotations.dot(step) * S * t * t;
         ++cases;
         tighter += bound < S * t;
+        const auto pa = sideCorners(ka, moving), pb = sideCorners(kb, moving);
         for (std::size_t c = 0; c < pa.size(); ++c) {
-          const double moved = (pb[c] - pa[c]).norm();
-          EXPECT_LE(moved, bound + 1e-9) << what << ", trial " << trial << ", t = " << t;
+          const double moved = (ka.linkPoses[la].inverse() * pa[c] - kb.linkPoses[la].inverse() * pb[c]).norm();
+          EXPECT_LE(moved, bound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
           if (bound > 1e-6) tightest = std::max(tightest, moved / bound);
         }
       };
       for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
-        const auto& body = world.linkBodies[i];
-        const int l = body.owner;
-        check(corners(ka.linkPoses[l] * body.origin, body.bounds), corners(kb.linkPoses[l] * body.origin, body.bounds),
-              linear[l].norm() + angular[l].norm() * world.bodyReach[i], world.bodyArms[i].dot(dq.cwiseAbs()),
-              "body " + std::to_string(i));
+        const int b = static_cast<int>(i);
+        check(0, world.bodyLocal[i], -2, b, world.bodyArms[i].dot(step));
+        check(1, world.heldLocal[i], -1, b, world.heldBase[i].dot(step) + heldReach * world.heldRot[i].dot(step));
       }
-      const int ee = scene->endEffector;
-      for (const auto& body : world.objectBodies)
-        check(corners(ka.linkPoses[ee] * held * body.origin, body.bounds), corners(kb.linkPoses[ee] * held * body.origin, body.bounds),
-              linear[ee].norm() + angular[ee].norm() * heldReach,
-              world.heldWorldBase.dot(dq.cwiseAbs()) + heldReach * world.heldWorldRot.dot(dq.cwiseAbs()), "held object");
+      for (std::size_t p = 0; p < world.selfPairs.size(); ++p)
+        check(2, world.selfLocal[p], world.selfPairs[p].first, world.selfPairs[p].second, world.selfArms[p].dot(step));
+      check(3, world.heldWorldLocal, -2, -1, world.heldWorldBase.dot(step) + heldReach * world.heldWorldRot.dot(step));
     }
   }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(kinds[k], 0) << "no pair of kind " << k << " has a local model";
   EXPECT_GT(tightest, 0.5);        // not vacuous: some motion comes within 2x of its bound
   EXPECT_GT(tighter, cases / 4);   // and the model is often the tighter bound
 }

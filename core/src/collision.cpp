@@ -255,6 +255,36 @@ VectorX relativeArms(const RobotModel& m, int la, double ra, int lb, double rb) 
   return arms;
 }
 
+// The relative motion of links la and lb as one chain, for the local model of certificates:
+// when every moving joint between them lies on one side (the other link is fixed to their common
+// ancestor), that side's link moves in the other's frame along those joints alone. Returns which
+// moves (0: la, 1: lb; -1: both sides move, or a floating joint) and, in `rotations`, the
+// rotations those joints drive per variable.
+int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations) {
+  const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
+  auto side = [&](const std::vector<int>& own, const std::vector<int>& other) {
+    std::vector<int> out;
+    for (int ji : own)
+      if (m.joints()[ji].type != JointType::Fixed && std::find(other.begin(), other.end(), ji) == other.end())
+        out.push_back(ji);
+    return out;
+  };
+  const std::vector<int> sa = side(a, b), sb = side(b, a);
+  if (!sa.empty() && !sb.empty()) return -1;
+  rotations = VectorX::Zero(m.dof());
+  for (int ji : sa.empty() ? sb : sa) {
+    const Joint& j = m.joints()[ji];
+    int var = j.firstVariable;
+    double scale = 1.0;
+    if (j.mimicJoint >= 0) std::tie(var, scale) = m.mimicSource(ji);
+    if (var < 0) continue;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous) rotations[var] += std::abs(scale);
+    if (j.type == JointType::Planar) rotations[var + 2] += 1.0;
+    if (j.type == JointType::Floating) return -1;
+  }
+  return sa.empty() ? 1 : 0;
+}
+
 }  // namespace
 
 double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
@@ -376,17 +406,15 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
 
   std::vector<double>& reach = bodyReach;
   for (const Body& b : linkBodies) reach.push_back(farthestCorner(b.origin, b.bounds));
-  rotationWeights = VectorX::Zero(m.dof());
-  localModel = true;
-  for (std::size_t ji = 0; ji < m.joints().size(); ++ji) {
-    const Joint& j = m.joints()[ji];
-    int var = j.firstVariable;
-    double scale = 1.0;
-    if (j.mimicJoint >= 0) std::tie(var, scale) = m.mimicSource(static_cast<int>(ji));
-    if (var < 0) continue;
-    if (j.type == JointType::Revolute || j.type == JointType::Continuous) rotationWeights[var] += std::abs(scale);
-    if (j.type == JointType::Planar) rotationWeights[var + 2] += 1.0;
-    if (j.type == JointType::Floating) localModel = false;
+  // The local model: every link against the world (the root link never moves), each self pair
+  // and each link against the held object (rigid with the tool's link) where one side moves.
+  localModel = std::none_of(m.joints().begin(), m.joints().end(), [](const Joint& j) { return j.type == JointType::Floating; });
+  for (std::size_t i = 0; i < linkBodies.size(); ++i) {
+    LocalMotion world, held;
+    world.moving = oneSidedMotion(m, 0, linkBodies[i].owner, world.rotations);
+    held.moving = oneSidedMotion(m, s.endEffector, linkBodies[i].owner, held.rotations);
+    bodyLocal.push_back(world);
+    heldLocal.push_back(held);
   }
   for (const Body& b : objectBodies) objectBodyReach.push_back(farthestCorner(b.origin, b.bounds));
   const int tool = s.endEffector;
@@ -396,8 +424,13 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
     heldBase.push_back(relativeArms(m, tool, 0.0, link, reach[i]));
     heldRot.push_back(relativeArms(m, tool, 1.0, link, reach[i]) - heldBase.back());
   }
-  for (const auto& [i, j] : selfPairs)
+  for (const auto& [i, j] : selfPairs) {
     selfArms.push_back(relativeArms(m, linkBodies[i].owner, reach[i], linkBodies[j].owner, reach[j]));
+    LocalMotion local;
+    local.moving = oneSidedMotion(m, linkBodies[i].owner, linkBodies[j].owner, local.rotations);
+    selfLocal.push_back(local);
+  }
+  heldWorldLocal.moving = oneSidedMotion(m, 0, s.endEffector, heldWorldLocal.rotations);
   heldWorldBase = relativeArms(m, tool, 0.0, -1, 0.0);
   heldWorldRot = relativeArms(m, tool, 1.0, -1, 0.0) - heldWorldBase;
 
@@ -458,7 +491,7 @@ CollisionContext::CollisionContext(const CollisionWorld& world) : world_(world),
   linkWorldBounds_.resize(world.linkBodies.size());
   objectWorldBounds_.resize(world.objectBodies.size());
   bodyShrink_.resize(world.linkBodies.size());
-  bodySpeed_.assign(world.linkBodies.size(), -1.0);
+  bodyModel_.assign(world.linkBodies.size(), {-1.0, 0.0});
 }
 
 CollisionContext::~CollisionContext() = default;
@@ -511,8 +544,8 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
 }  // namespace
 
 bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                                const Eigen::AlignedBox3d& boxB, double shrink, double speed) {
-  const double quad = speed >= 0.0 ? rho_ * shrink : 0.0;
+                                const Eigen::AlignedBox3d& boxB, double shrink, double speed, double rho) {
+  const double quad = speed >= 0.0 ? rho * shrink : 0.0;
   // A gap this large cannot lower the certificate.
   double need = shrink * steps_;
   if (speed >= 0.0) need = std::min(need, (speed + quad * steps_) * steps_);
@@ -563,20 +596,38 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
     const bool refine = cheapDistance(ga) && cheapDistance(gb) &&
                         !(ga.getNodeType() == fcl::GEOM_BOX && gb.getNodeType() == fcl::GEOM_BOX);
     pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, speed,
-                        gap, gapSteps(gap, shrink, speed, quad), false, refine});
+                        quad, gap, gapSteps(gap, shrink, speed, quad), false, refine});
   }
   return true;
 }
 
+std::pair<double, double> CollisionContext::localModel(const CollisionWorld::LocalMotion& local, int first,
+                                                       double firstReach, int second, double secondReach) const {
+  if (!local_ || local.moving < 0) return {-1.0, 0.0};
+  const int moving = local.moving == 0 ? first : second, anchor = local.moving == 0 ? second : first;
+  const double reach = local.moving == 0 ? firstReach : secondReach;
+  const Vec3 d = kin_.linkPoses[moving].translation() - kin_.linkPoses[anchor].translation();
+  const Vec3 v = linkLinear_[moving] - linkLinear_[anchor] - linkAngular_[anchor].cross(d);
+  const double w = (linkAngular_[moving] - linkAngular_[anchor]).norm();
+  return {speedBound(v.norm() + w * reach), local.rotations.dot(absStep_)};
+}
+
 bool CollisionContext::robotPairsFree() {
-  for (std::size_t i = 0; i < bodyShrink_.size(); ++i) bodyShrink_[i] = shrink(world_.bodyArms[i]);
+  const auto& bodies = world_.linkBodies;
+  for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
+    bodyShrink_[i] = shrink(world_.bodyArms[i]);
+    bodyModel_[i] = localModel(world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i]);
+  }
   for (const auto& [i, o] : world_.envPairs)
     if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
-                  bodySpeed_[i]))
+                  bodyModel_[i].first, bodyModel_[i].second))
       return false;
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
-    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]))) return false;
+    const auto [speed, rho] =
+        localModel(world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]);
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]), speed, rho))
+      return false;
   }
   return true;
 }
@@ -600,24 +651,25 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     for (double r : world_.objectBodyReach) reach = std::max(reach, offset + r);
   }
   const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
-  double heldSpeed = -1.0;  // of the held object's points, with the local model
-  if (grasped && steps_ > 0.0 && world_.localModel) {
-    const int ee = world_.scene().endEffector;
-    heldSpeed = speedBound(linkLinear_[ee].norm() + linkAngular_[ee].norm() * reach);
-  }
-  for (std::size_t i = 0; i < bodyShrink_.size(); ++i)
+  const int ee = world_.scene().endEffector;
+  const auto [heldSpeed, heldRho] =
+      grasped ? localModel(world_.heldWorldLocal, 0, 0.0, ee, reach) : std::pair<double, double>(-1.0, 0.0);
+  for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
+    const int link = world_.linkBodies[i].owner;
     bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
+    bodyModel_[i] = grasped ? localModel(world_.heldLocal[i], ee, reach, link, world_.bodyReach[i])
+                            : localModel(world_.bodyLocal[i], 0, 0.0, link, world_.bodyReach[i]);
+  }
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);
     for (std::size_t o = 0; o < obstacleObjects_.size(); ++o)
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, static_cast<int>(o), world_.obstacleWorldBounds[o],
-                    toStatic, heldSpeed))
+                    toStatic, heldSpeed, heldRho))
         return false;
     for (std::size_t i = 0; i < linkObjects_.size(); ++i) {
       if (grasped && world_.gripperBody[i]) continue;  // the fingers hold the object
-      // A link against the resting object moves at its own speed; a held object moves with it.
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i],
-                    grasped ? -1.0 : bodySpeed_[i]))
+                    bodyModel_[i].first, bodyModel_[i].second))
         return false;
     }
   }
@@ -665,15 +717,8 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   updateRobot(q);
   steps_ = std::max(0.0, cap);
   absStep_ = step.cwiseAbs();
-  std::fill(bodySpeed_.begin(), bodySpeed_.end(), -1.0);
-  if (steps_ > 0.0 && world_.localModel) {
-    rho_ = world_.rotationWeights.dot(absStep_);
-    linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_);
-    for (std::size_t i = 0; i < world_.linkBodies.size(); ++i) {
-      const int l = world_.linkBodies[i].owner;
-      bodySpeed_[i] = speedBound(linkLinear_[l].norm() + linkAngular_[l].norm() * world_.bodyReach[i]);
-    }
-  }
+  local_ = steps_ > 0.0 && world_.localModel;
+  if (local_) linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_);
   pending_.clear();
   bool free = true;
   if (scope != CheckScope::ObjectOnly) free = robotPairsFree();
@@ -684,7 +729,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
     const auto relast = [&](Pending& p) {
-      p.steps = gapSteps(p.gap, p.shrink, p.speed, p.speed >= 0.0 ? rho_ * p.shrink : 0.0);
+      p.steps = gapSteps(p.gap, p.shrink, p.speed, p.quad);
     };
     steps = steps_;
     for (std::size_t left = pending_.size(); left > 0; --left) {
@@ -717,6 +762,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     steps = std::max(0.0, steps);
   }
   steps_ = 0.0;
+  local_ = false;
   return free;
 }
 

@@ -70,13 +70,21 @@ public:
   std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
   VectorX heldWorldBase, heldWorldRot;             // the held object against the obstacles
   std::vector<double> objectBodyReach;             // per objectBody: farthest point from the object frame
-  // The local model of a certificate (CollisionContext::certifiedValid) for pairs with something
-  // static: after t steps a body's points have moved at most v t + rho S t^2, v its points'
-  // speed at the checked state, S = arms . |dq| and rho = rotationWeights . |dq| (each entry of the
-  // Hessian of a point's position is at most a lever arm, and vanishes unless a rotation is
-  // above). Not used with a floating joint, whose Euler-angle rates break that bound.
+  // The local model of a certificate (CollisionContext::certifiedValid): when one body of a pair
+  // is fixed to the pair's common ancestor, the other's points move in its frame by at most
+  // v t + rho S t^2 in t steps, v their speed at the checked state, S the pair's arms . |dq| and
+  // rho = rotations . |dq| over the joints between (each entry of the Hessian of a point's position
+  // is at most a lever arm, and vanishes unless a rotation lies above). Not used with a floating
+  // joint, whose Euler-angle rates break that bound.
+  struct LocalMotion {
+    int moving = -1;   // which of the pair moves in the other's frame (0 first, 1 second), -1 none
+    VectorX rotations; // per variable: rotations of the joints between (|mimic scale|)
+  };
   std::vector<double> bodyReach;                   // per linkBody: farthest point from its link's frame
-  VectorX rotationWeights;                         // per variable: rotations it drives (|mimic scale|)
+  std::vector<LocalMotion> bodyLocal;              // per linkBody: (world, body)
+  std::vector<LocalMotion> selfLocal;              // per selfPairs entry: (first, second)
+  std::vector<LocalMotion> heldLocal;              // per linkBody: (held object, body)
+  LocalMotion heldWorldLocal;                      // (world, held object)
   bool localModel = false;
 
 private:
@@ -145,10 +153,14 @@ private:
   bool objectPairsFree(const ObjectState& object);
   /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
   /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_.
-  /// `speed`: when one of the two is static, how fast (m per step) the other's points move at
-  /// this state (the local model); < 0 otherwise.
+  /// With the local model, `speed` (m per step) and `rho` are v and rho of CollisionWorld's
+  /// LocalMotion for this pair; speed < 0 without it.
   bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                const Eigen::AlignedBox3d& boxB, double shrink, double speed = -1.0);
+                const Eigen::AlignedBox3d& boxB, double shrink, double speed = -1.0, double rho = 0.0);
+  /// v and rho of the local model for a pair of links (the root: the world) whose bodies lie within
+  /// their reach of the links' frames; v = -1 when it does not apply.
+  std::pair<double, double> localModel(const CollisionWorld::LocalMotion& local, int first, double firstReach,
+                                       int second, double secondReach) const;
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
@@ -158,21 +170,21 @@ private:
   std::string lastCollision_;
   double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
   VectorX absStep_;                 // |dq| of one step while certifying
-  double rho_ = 0.0;                // rotationWeights . |dq|, with the local model
+  bool local_ = false;              // the local model applies to this check
   std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
-  std::vector<double> bodySpeed_;   // per linkBody: how fast its points move (m per step), or -1
   struct Pending {                  // a pair whose gap bound holds the certificate below steps_
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
     const Eigen::AlignedBox3d* boundsA;  // local bounds of the two geometries
     const Eigen::AlignedBox3d* boundsB;
-    double shrink, speed, gap;
+    double shrink, speed, quad, gap;
     double steps;                   // how long gap lasts (gapSteps)
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
   };
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
+  std::vector<std::pair<double, double>> bodyModel_;  // per linkBody: its local model's (v, rho), likewise
 };
 
 }  // namespace regrasp
