@@ -169,8 +169,10 @@ struct ConnectionPlanner::Impl {
     request.target = object.kind == ObjectState::Kind::Placed
                          ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
                          : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    // Any configuration about escapeDistance away serves (the route through it is checked), so
+    // IK stops within 2 mm: one or two iterations from q.
     request.maxIterations = 50;
-    request.tolerance = 1e-6;
+    request.tolerance = 2e-3;
     VectorX out = q;
     if (!solveIkLocal(s.robot, s.robotBase, request, out, kin) || !s.robot.withinBounds(out)) return std::nullopt;
     return out;

@@ -491,7 +491,7 @@ CollisionContext::CollisionContext(const CollisionWorld& world) : world_(world),
   linkWorldBounds_.resize(world.linkBodies.size());
   objectWorldBounds_.resize(world.objectBodies.size());
   bodyShrink_.resize(world.linkBodies.size());
-  bodyModel_.assign(world.linkBodies.size(), {-1.0, 0.0});
+  bodyMotion_.resize(world.linkBodies.size());
 }
 
 CollisionContext::~CollisionContext() = default;
@@ -544,19 +544,21 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
 }  // namespace
 
 bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                                const Eigen::AlignedBox3d& boxB, double shrink, double speed, double rho) {
-  const double quad = speed >= 0.0 ? rho * shrink : 0.0;
+                                const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion) {
   // A gap this large cannot lower the certificate.
   double need = shrink * steps_;
-  if (speed >= 0.0) need = std::min(need, (speed + quad * steps_) * steps_);
   const bool overlap = boxA.intersects(boxB);
   if (!overlap && need <= 0.0) return true;
-  double gap = 0.0;
-  if (!overlap) {
-    const double gap2 = boxGapSquared(boxA, boxB);
-    if (gap2 >= need * need) return true;
-    gap = std::sqrt(gap2);
+  const double gap2 = overlap ? 0.0 : boxGapSquared(boxA, boxB);
+  if (!overlap && gap2 >= need * need) return true;
+  // Only now the local model, which may ask less of the gap.
+  const auto [speed, rho] = local_ ? localModel(motion) : std::pair<double, double>(-1.0, 0.0);
+  const double quad = speed >= 0.0 ? rho * shrink : 0.0;
+  if (speed >= 0.0) {
+    need = std::min(need, (speed + quad * steps_) * steps_);
+    if (!overlap && gap2 >= need * need) return true;
   }
+  double gap = std::sqrt(gap2);
   auto object = [&](int kind, int i) -> fcl::CollisionObjectd* {
     return kind == kLink ? linkObjects_[i].get() : kind == kObstacle ? obstacleObjects_[i].get() : objectObjects_[i].get();
   };
@@ -601,11 +603,12 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
   return true;
 }
 
-std::pair<double, double> CollisionContext::localModel(const CollisionWorld::LocalMotion& local, int first,
-                                                       double firstReach, int second, double secondReach) const {
-  if (!local_ || local.moving < 0) return {-1.0, 0.0};
-  const int moving = local.moving == 0 ? first : second, anchor = local.moving == 0 ? second : first;
-  const double reach = local.moving == 0 ? firstReach : secondReach;
+std::pair<double, double> CollisionContext::localModel(const PairMotion& motion) const {
+  if (!motion.local || motion.local->moving < 0) return {-1.0, 0.0};
+  const CollisionWorld::LocalMotion& local = *motion.local;
+  const int moving = local.moving == 0 ? motion.first : motion.second;
+  const int anchor = local.moving == 0 ? motion.second : motion.first;
+  const double reach = local.moving == 0 ? motion.firstReach : motion.secondReach;
   const Vec3 d = kin_.linkPoses[moving].translation() - kin_.linkPoses[anchor].translation();
   const Vec3 v = linkLinear_[moving] - linkLinear_[anchor] - linkAngular_[anchor].cross(d);
   const double w = (linkAngular_[moving] - linkAngular_[anchor]).norm();
@@ -616,17 +619,16 @@ bool CollisionContext::robotPairsFree() {
   const auto& bodies = world_.linkBodies;
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     bodyShrink_[i] = shrink(world_.bodyArms[i]);
-    bodyModel_[i] = localModel(world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i]);
+    bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i]};
   }
   for (const auto& [i, o] : world_.envPairs)
     if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
-                  bodyModel_[i].first, bodyModel_[i].second))
+                  bodyMotion_[i]))
       return false;
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
-    const auto [speed, rho] =
-        localModel(world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]);
-    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]), speed, rho))
+    const PairMotion motion{&world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]};
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]), motion))
       return false;
   }
   return true;
@@ -652,24 +654,23 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
   }
   const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
   const int ee = world_.scene().endEffector;
-  const auto [heldSpeed, heldRho] =
-      grasped ? localModel(world_.heldWorldLocal, 0, 0.0, ee, reach) : std::pair<double, double>(-1.0, 0.0);
+  const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach} : PairMotion{};
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     const int link = world_.linkBodies[i].owner;
     bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
-    bodyModel_[i] = grasped ? localModel(world_.heldLocal[i], ee, reach, link, world_.bodyReach[i])
-                            : localModel(world_.bodyLocal[i], 0, 0.0, link, world_.bodyReach[i]);
+    bodyMotion_[i] = grasped ? PairMotion{&world_.heldLocal[i], ee, reach, link, world_.bodyReach[i]}
+                             : PairMotion{&world_.bodyLocal[i], 0, 0.0, link, world_.bodyReach[i]};
   }
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);
     for (std::size_t o = 0; o < obstacleObjects_.size(); ++o)
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, static_cast<int>(o), world_.obstacleWorldBounds[o],
-                    toStatic, heldSpeed, heldRho))
+                    toStatic, heldMotion))
         return false;
     for (std::size_t i = 0; i < linkObjects_.size(); ++i) {
       if (grasped && world_.gripperBody[i]) continue;  // the fingers hold the object
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i],
-                    bodyModel_[i].first, bodyModel_[i].second))
+                    bodyMotion_[i]))
         return false;
     }
   }
@@ -686,7 +687,8 @@ std::vector<std::pair<int, int>> CollisionContext::collidingLinkPairs(const Vect
       if (world_.linkBodies[i].owner != la) continue;
       for (std::size_t j = 0; j < world_.linkBodies.size() && !hit; ++j)
         hit = world_.linkBodies[j].owner == lb &&
-              !pairFree(kLink, static_cast<int>(i), linkWorldBounds_[i], kLink, static_cast<int>(j), linkWorldBounds_[j], 0);
+              !pairFree(kLink, static_cast<int>(i), linkWorldBounds_[i], kLink, static_cast<int>(j), linkWorldBounds_[j], 0,
+                        PairMotion{});
     }
     if (hit) hits.emplace_back(la, lb);
   }

@@ -153,14 +153,20 @@ private:
   bool objectPairsFree(const ObjectState& object);
   /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
   /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_.
-  /// With the local model, `speed` (m per step) and `rho` are v and rho of CollisionWorld's
-  /// LocalMotion for this pair; speed < 0 without it.
+  /// The local model of a pair: its LocalMotion (nullptr: none) and the two links (the root: the
+  /// world) whose frames its bodies lie within `reach` of.
+  struct PairMotion {
+    const CollisionWorld::LocalMotion* local = nullptr;
+    int first = 0;
+    double firstReach = 0.0;
+    int second = 0;
+    double secondReach = 0.0;
+  };
+  /// The local model is evaluated only for a pair whose lever arms alone would limit the certificate.
   bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                const Eigen::AlignedBox3d& boxB, double shrink, double speed = -1.0, double rho = 0.0);
-  /// v and rho of the local model for a pair of links (the root: the world) whose bodies lie within
-  /// their reach of the links' frames; v = -1 when it does not apply.
-  std::pair<double, double> localModel(const CollisionWorld::LocalMotion& local, int first, double firstReach,
-                                       int second, double secondReach) const;
+                const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion);
+  /// v (m per step; -1 when the model does not apply) and rho of a pair's local model.
+  std::pair<double, double> localModel(const PairMotion& motion) const;
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
@@ -184,7 +190,7 @@ private:
   };
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
-  std::vector<std::pair<double, double>> bodyModel_;  // per linkBody: its local model's (v, rho), likewise
+  std::vector<PairMotion> bodyMotion_;  // per linkBody, likewise
 };
 
 }  // namespace regrasp
