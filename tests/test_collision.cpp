@@ -114,7 +114,17 @@ TEST(Collision, BoxSeparationBoundsTheDistanceAndIsOftenExact) {
     fcl::CollisionRequestd creq;
     fcl::CollisionResultd cres;
     fcl::collide(&a, &b, creq, cres);
-    const double bound = boxSeparation(ba, ta, bb, tb);
+    Vec3 axis;
+    const double bound = boxSeparation(ba, ta, bb, tb, &axis);
+    // The bound is the gap between the boxes' projections on the axis it returns.
+    ASSERT_NEAR(axis.norm(), 1.0, 1e-9);
+    double loA = 1e9, hiA = -1e9, loB = 1e9, hiB = -1e9;
+    for (int c = 0; c < 8; ++c) {
+      const double pa = axis.dot(ta * ba.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+      const double pb = axis.dot(tb * bb.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+      loA = std::min(loA, pa), hiA = std::max(hiA, pa), loB = std::min(loB, pb), hiB = std::max(hiB, pb);
+    }
+    EXPECT_NEAR(bound, std::max(loB - hiA, loA - hiB), 1e-9) << "trial " << trial;
     if (cres.isCollision()) {
       ++overlapping;
       EXPECT_LE(bound, 1e-9) << "trial " << trial;

@@ -317,7 +317,8 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
   return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
 }
 
-double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb) {
+double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
+                     Vec3* axis) {
   // Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
   // length (the separation along the unit axis). Edge pairs that are nearly parallel are skipped:
   // their axis is ill-defined, and a skipped axis only loosens the bound.
@@ -326,8 +327,15 @@ double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::
   const Vec3 t = ta.linear().transpose() * (tb * b.center() - ta * a.center());
   const Eigen::Matrix3d absR = R.cwiseAbs();
   double best = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) best = std::max(best, std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)));
-  for (int j = 0; j < 3; ++j) best = std::max(best, std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]));
+  Vec3 bestAxis = Vec3::UnitX();  // in A's frame
+  auto consider = [&](double separation, const Vec3& unit) {
+    if (separation > best) {
+      best = separation;
+      bestAxis = unit;
+    }
+  };
+  for (int i = 0; i < 3; ++i) consider(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), Vec3::Unit(i));
+  for (int j = 0; j < 3; ++j) consider(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), R.col(j));
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
@@ -336,9 +344,11 @@ double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::
       const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
       const double ra = ea[i1] * absR(i2, j) + ea[i2] * absR(i1, j);
       const double rb = eb[j1] * absR(i, j2) + eb[j2] * absR(i, j1);
-      best = std::max(best, (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length);
+      const double separation = (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length;
+      if (separation > best) consider(separation, Vec3::Unit(i).cross(R.col(j)) / length);
     }
   }
+  if (axis) *axis = ta.linear() * bestAxis;
   return best;
 }
 
@@ -543,17 +553,26 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
 
 }  // namespace
 
-bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
-                                const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion) {
-  // A gap this large cannot lower the certificate.
-  double need = shrink * steps_;
+inline bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
+                                       const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion) {
+  // Most pairs end here, on their world boxes: a gap this large cannot lower the certificate.
+  const double need = shrink * steps_;
   const bool overlap = boxA.intersects(boxB);
-  if (!overlap && need <= 0.0) return true;
-  const double gap2 = overlap ? 0.0 : boxGapSquared(boxA, boxB);
-  if (!overlap && gap2 >= need * need) return true;
+  double gap2 = 0.0;
+  if (!overlap) {
+    if (need <= 0.0) return true;
+    gap2 = boxGapSquared(boxA, boxB);
+    if (gap2 >= need * need) return true;
+  }
+  return closePairFree(kindA, a, kindB, b, overlap, gap2, need, shrink, motion);
+}
+
+bool CollisionContext::closePairFree(int kindA, int a, int kindB, int b, bool overlap, double gap2, double need,
+                                     double shrink, const PairMotion& motion) {
   // Only now the local model, which may ask less of the gap.
-  const auto [speed, rho] = local_ ? localModel(motion) : std::pair<double, double>(-1.0, 0.0);
-  const double quad = speed >= 0.0 ? rho * shrink : 0.0;
+  const LocalRate rate = local_ ? localModel(motion) : LocalRate{};
+  const double speed = rate.speed;
+  const double quad = speed >= 0.0 ? rate.rho * shrink : 0.0;
   if (speed >= 0.0) {
     need = std::min(need, (speed + quad * steps_) * steps_);
     if (!overlap && gap2 >= need * need) return true;
@@ -597,22 +616,26 @@ bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& box
     const fcl::CollisionGeometry<double>& gb = *body(kindB, b).geometry;
     const bool refine = cheapDistance(ga) && cheapDistance(gb) &&
                         !(ga.getNodeType() == fcl::GEOM_BOX && gb.getNodeType() == fcl::GEOM_BOX);
-    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, speed,
-                        quad, gap, gapSteps(gap, shrink, speed, quad), false, refine});
+    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, quad,
+                        gap, rate, gapSteps(gap, shrink, speed, quad), 0.0, false, refine});
   }
   return true;
 }
 
-std::pair<double, double> CollisionContext::localModel(const PairMotion& motion) const {
-  if (!motion.local || motion.local->moving < 0) return {-1.0, 0.0};
+CollisionContext::LocalRate CollisionContext::localModel(const PairMotion& motion) const {
+  if (!motion.local || motion.local->moving < 0) return {};
   const CollisionWorld::LocalMotion& local = *motion.local;
   const int moving = local.moving == 0 ? motion.first : motion.second;
   const int anchor = local.moving == 0 ? motion.second : motion.first;
   const double reach = local.moving == 0 ? motion.firstReach : motion.secondReach;
   const Vec3 d = kin_.linkPoses[moving].translation() - kin_.linkPoses[anchor].translation();
-  const Vec3 v = linkLinear_[moving] - linkLinear_[anchor] - linkAngular_[anchor].cross(d);
-  const double w = (linkAngular_[moving] - linkAngular_[anchor]).norm();
-  return {speedBound(v.norm() + w * reach), local.rotations.dot(absStep_)};
+  LocalRate rate;
+  rate.linear = linkLinear_[moving] - linkLinear_[anchor] - linkAngular_[anchor].cross(d);
+  rate.angular = linkAngular_[moving] - linkAngular_[anchor];
+  rate.reach = reach;
+  rate.speed = speedBound(rate.linear.norm() + rate.angular.norm() * reach);
+  rate.rho = local.rotations.dot(absStep_);
+  return rate;
 }
 
 bool CollisionContext::robotPairsFree() {
@@ -730,9 +753,6 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     // Boxes and capsules gave each pending pair a lower bound of its gap. Refining them from the
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
-    const auto relast = [&](Pending& p) {
-      p.steps = gapSteps(p.gap, p.shrink, p.speed, p.quad);
-    };
     steps = steps_;
     for (std::size_t left = pending_.size(); left > 0; --left) {
       // The pending pair with the tightest bound (a few are refined, so no full sort).
@@ -743,8 +763,16 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       if (p.steps >= steps) break;
       if (!p.boxed) {  // the boxes' separation first: a few dozen flops, where GJK iterates
         p.boxed = true;
-        p.gap = std::max(p.gap, boxSeparation(*p.boundsA, p.a->getTransform(), *p.boundsB, p.b->getTransform()));
-        relast(p);
+        Vec3 axis;
+        const double separation = boxSeparation(*p.boundsA, p.a->getTransform(), *p.boundsB, p.b->getTransform(), &axis);
+        p.gap = std::max(p.gap, separation);
+        // Along the separating axis only the moving side's motion across it counts: a hand
+        // backing out along a bar's face keeps its separation for far longer than its gap says.
+        if (p.rate.speed >= 0.0 && separation > 0.0) {
+          const double across = speedBound(std::abs(axis.dot(p.rate.linear)) + axis.cross(p.rate.angular).norm() * p.rate.reach);
+          p.alongAxis = gapSteps(separation, std::numeric_limits<double>::infinity(), across, p.quad);
+        }
+        p.steps = std::max(gapSteps(p.gap, p.shrink, p.rate.speed, p.quad), p.alongAxis);
         ++left;  // the pair stays pending, with its new bound
         continue;
       }
@@ -757,7 +785,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       fcl::DistanceResultd result;
       fcl::distance(p.a, p.b, request, result);
       p.gap = std::max(p.gap, result.min_distance - kDistanceSlack);
-      relast(p);
+      p.steps = std::max(gapSteps(p.gap, p.shrink, p.rate.speed, p.quad), p.alongAxis);
       steps = std::min(steps, p.steps);
       pending_[best] = pending_[left - 1];
     }

@@ -106,8 +106,9 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
 /// Largest separation of two oriented boxes (local bounds `a`, `b` placed by `ta`, `tb`) along the
 /// 15 axes of the separating-axis test: a lower bound of the distance between anything the boxes
 /// contain, exact when the closest features are a face and anything, or two edges; <= 0 when the
-/// boxes overlap.
-double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb);
+/// boxes overlap. `axis` (when given) receives that axis, a world unit vector.
+double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
+                     Vec3* axis = nullptr);
 
 /// Per-thread mutable collision state: FCL objects, kinematic buffers, counters.
 class CollisionContext {
@@ -165,8 +166,17 @@ private:
   /// The local model is evaluated only for a pair whose lever arms alone would limit the certificate.
   bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
                 const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion);
-  /// v (m per step; -1 when the model does not apply) and rho of a pair's local model.
-  std::pair<double, double> localModel(const PairMotion& motion) const;
+  /// pairFree past its box test: boxes that overlap, or whose gap (squared) is below `need`.
+  bool closePairFree(int kindA, int a, int kindB, int b, bool overlap, double gap2, double need, double shrink,
+                     const PairMotion& motion);
+  /// A pair's local model at this state: the moving side's velocity field in the anchor's frame.
+  struct LocalRate {
+    double speed = -1.0;  // v: how fast (m per step) its points move; -1 when the model does not apply
+    double rho = 0.0;
+    Vec3 linear = Vec3::Zero(), angular = Vec3::Zero();  // of the moving link's frame, per step
+    double reach = 0.0;   // of the moving side's points from that frame
+  };
+  LocalRate localModel(const PairMotion& motion) const;
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
@@ -183,8 +193,10 @@ private:
     const fcl::CollisionObject<double>* b;
     const Eigen::AlignedBox3d* boundsA;  // local bounds of the two geometries
     const Eigen::AlignedBox3d* boundsB;
-    double shrink, speed, quad, gap;
-    double steps;                   // how long gap lasts (gapSteps)
+    double shrink, quad, gap;
+    LocalRate rate;
+    double steps;                   // how long gap lasts (gapSteps, or along the separating axis)
+    double alongAxis;               // steps the boxes' separation lasts along its axis (0: unknown)
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
   };

@@ -31,9 +31,10 @@ struct ConnectionQuery {
   /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
   /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
   double escapeDistance = 0.08;
-  /// Re-check the returned path at the validator's resolution (half the step), repairing what
-  /// fails there. Off, the path is valid at the step only: cheaper where most results are never
-  /// used (the manipulation planner's expansion, which certifies its final route instead).
+  /// Return a path valid at the validator's resolution (half the step): the query's own motions
+  /// are labelled there, roadmap edges and repairs re-checked there, and what fails repaired.
+  /// Off, the path is valid at the step only: cheaper where most results are never used (the
+  /// manipulation planner's expansion, which certifies its final route instead).
   bool validatorResolution = true;
 };
 
