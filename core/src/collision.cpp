@@ -209,12 +209,8 @@ void addChainArms(const RobotModel& m, int link, double reach, const std::vector
   for (int ji : jointsAbove(m, link)) {
     const Joint& j = m.joints()[ji];
     const bool counted = std::find(skip.begin(), skip.end(), ji) == skip.end();
-    int var = j.firstVariable;
-    double scale = 1.0;
-    if (j.mimicJoint >= 0) {
-      std::tie(var, scale) = m.mimicSource(ji);
-      scale = std::abs(scale);
-    }
+    auto [var, scale] = m.drivingVariable(ji);
+    scale = std::abs(scale);
     auto travel = [&](int v) {
       const Variable& x = m.variables()[static_cast<std::size_t>(v)];
       return std::max(std::abs(x.lower), std::abs(x.upper));
@@ -274,9 +270,7 @@ int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations) {
   rotations = VectorX::Zero(m.dof());
   for (int ji : sa.empty() ? sb : sa) {
     const Joint& j = m.joints()[ji];
-    int var = j.firstVariable;
-    double scale = 1.0;
-    if (j.mimicJoint >= 0) std::tie(var, scale) = m.mimicSource(ji);
+    const auto [var, scale] = m.drivingVariable(ji);
     if (var < 0) continue;
     if (j.type == JointType::Revolute || j.type == JointType::Continuous) rotations[var] += std::abs(scale);
     if (j.type == JointType::Planar) rotations[var + 2] += 1.0;

@@ -104,12 +104,8 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
     const Joint& j = joints[ji];
     const Pose& f = data.jointFrames[ji];
     // A mimic joint feeds the column of the variable it follows, scaled by its multiplier.
-    int var = j.firstVariable;
-    double scale = 1.0;
-    if (j.mimicJoint >= 0) {
-      std::tie(var, scale) = model.mimicSource(ji);
-      if (var < 0) continue;
-    }
+    const auto [var, scale] = model.drivingVariable(ji);
+    if (j.mimicJoint >= 0 && var < 0) continue;
     switch (j.type) {
       case JointType::Fixed: break;
       case JointType::Revolute:
@@ -160,9 +156,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
     const Vec3 origin = data.linkPoses[j.childLink].translation();
     Vec3 w = angular[j.parentLink];
     Vec3 v = linear[j.parentLink] + w.cross(origin - data.linkPoses[j.parentLink].translation());
-    int var = j.firstVariable;
-    double scale = 1.0;
-    if (j.mimicJoint >= 0) std::tie(var, scale) = model.mimicSource(static_cast<int>(ji));
+    const auto [var, scale] = model.drivingVariable(static_cast<int>(ji));
     const Pose& f = data.jointFrames[ji];
     if (var >= 0) {
       switch (j.type) {

@@ -64,13 +64,9 @@ MotionMetric::MotionMetric(const Scene& scene) : model_(scene.robot) {
     VectorX arms = VectorX::Zero(m.dof());
     for (std::size_t ji = 0; ji < joints.size(); ++ji) {
       const Joint& j = joints[ji];
-      int var = j.firstVariable;
-      double scale = 1.0;
-      if (j.mimicJoint >= 0) {
-        std::tie(var, scale) = m.mimicSource(static_cast<int>(ji));
-        if (var < 0) continue;
-        scale = std::abs(scale);
-      }
+      auto [var, scale] = m.drivingVariable(static_cast<int>(ji));
+      if (j.mimicJoint >= 0 && var < 0) continue;
+      scale = std::abs(scale);
       switch (j.type) {
         case JointType::Fixed: break;
         case JointType::Revolute:

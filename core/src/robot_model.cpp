@@ -447,6 +447,11 @@ std::pair<int, double> RobotModel::mimicSource(int joint) const {
   return {joints_[src].firstVariable, scale};
 }
 
+std::pair<int, double> RobotModel::drivingVariable(int joint) const {
+  if (joints_[joint].mimicJoint >= 0) return mimicSource(joint);
+  return {joints_[joint].firstVariable, 1.0};
+}
+
 bool RobotModel::linkMovesWith(int link, int variable) const { return movesWith_[link][variable]; }
 
 bool RobotModel::adjacent(int a, int b) const {

@@ -94,6 +94,9 @@ public:
   /// The variable that ultimately drives 1-DoF joint `joint` through mimic chains, and the
   /// product of their multipliers; {-1, 0} for joints driven by no single variable.
   std::pair<int, double> mimicSource(int joint) const;
+  /// The variable joint `joint` moves with and its multiplier: its own first variable (1.0), or
+  /// for a mimic joint its mimicSource.
+  std::pair<int, double> drivingVariable(int joint) const;
   /// True when two links are joined by one joint (or through fixed joints only).
   bool adjacent(int a, int b) const;
 
