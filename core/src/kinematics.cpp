@@ -1,5 +1,6 @@
 #include "regrasp/kinematics.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
@@ -95,6 +96,19 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
   }
 }
 
+namespace {
+
+// A floating joint's angular velocity per unit rate of roll, pitch and yaw (R = Rz(yaw) Ry(pitch)
+// Rx(roll) relative to the joint frame `r`; `child` is the child link's world rotation).
+std::array<Vec3, 3> floatingRateAxes(const Mat3& r, const Mat3& child) {
+  const Vec3 rpy = rpyFromRotation(r.transpose() * child);
+  const Mat3 rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
+  const Mat3 ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
+  return {r * rz * ry * Vec3::UnitX(), r * rz * Vec3::UnitY(), r * Vec3::UnitZ()};
+}
+
+}  // namespace
+
 Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
                                                       const Pose& tip) {
   Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.dof());
@@ -130,11 +144,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
         const Pose& child = data.linkPoses[j.childLink];
         const Vec3 origin = child.translation();
         for (int k = 0; k < 3; ++k) J.block<3, 1>(0, var + k) += r.col(k);
-        // R = Rz(yaw) Ry(pitch) Rx(roll): angular velocity columns for roll, pitch, yaw rates.
-        const Vec3 rpy = rpyFromRotation(r.transpose() * child.linear());
-        const Mat3 rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
-        const Mat3 ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
-        const Vec3 w[3] = {r * rz * ry * Vec3::UnitX(), r * rz * Vec3::UnitY(), r * Vec3::UnitZ()};
+        const std::array<Vec3, 3> w = floatingRateAxes(r, child.linear());
         for (int k = 0; k < 3; ++k) {
           J.block<3, 1>(0, var + 3 + k) += w[k].cross(p - origin);
           J.block<3, 1>(3, var + 3 + k) += w[k];
@@ -179,11 +189,8 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
           const Mat3 r = f.linear();
           const Pose& child = data.linkPoses[j.childLink];
           for (int k = 0; k < 3; ++k) v += dq[var + k] * r.col(k);
-          const Vec3 rpy = rpyFromRotation(r.transpose() * child.linear());
-          const Mat3 rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
-          const Mat3 ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
-          w += dq[var + 3] * (r * rz * ry * Vec3::UnitX()) + dq[var + 4] * (r * rz * Vec3::UnitY()) +
-               dq[var + 5] * (r * Vec3::UnitZ());
+          const std::array<Vec3, 3> axes = floatingRateAxes(r, child.linear());
+          for (int k = 0; k < 3; ++k) w += dq[var + 3 + k] * axes[k];
           break;
         }
       }

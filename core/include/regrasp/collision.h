@@ -129,10 +129,11 @@ public:
   bool objectValid(const VectorX& q, const ObjectState& object);
   /// Validity under `scope`, with a certificate when q is free: every q + t * step with |t| <
   /// `steps` (in [0, cap]) is free for the same pairs. It is the smallest over pairs of how many
-  /// steps their gap lasts: gap / (pair arms . |step|), or, for a pair with something static, more
-  /// when the points' speed at q says so (CollisionWorld::localModel); gaps come from world boxes and capsules,
-  /// then, for the pairs that would otherwise hold it below `cap`, from the separating axes of the
-  /// geometries' oriented bounds and (primitives other than two boxes) fcl::distance. One check.
+  /// steps their gap lasts: gap / (pair arms . |step|), or longer where the pair's local model
+  /// (CollisionWorld::LocalMotion) bounds its motion at q, overall or across the axis separating
+  /// its boxes. Gaps come from world boxes and capsules, then, for the pairs that would otherwise
+  /// hold it below `cap`, from the separating axes of the geometries' oriented bounds and
+  /// (primitives other than two boxes) fcl::distance. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
                       double& steps);
 
@@ -152,8 +153,6 @@ private:
   void updateRobot(const VectorX& q);
   bool robotPairsFree();
   bool objectPairsFree(const ObjectState& object);
-  /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
-  /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_.
   /// The local model of a pair: its LocalMotion (nullptr: none) and the two links (the root: the
   /// world) whose frames its bodies lie within `reach` of.
   struct PairMotion {
@@ -163,7 +162,9 @@ private:
     int second = 0;
     double secondReach = 0.0;
   };
-  /// The local model is evaluated only for a pair whose lever arms alone would limit the certificate.
+  /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
+  /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_. The
+  /// local model is evaluated only for a pair whose lever arms alone would limit the certificate.
   bool pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
                 const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion);
   /// pairFree past its box test: boxes that overlap, or whose gap (squared) is below `need`.
