@@ -28,7 +28,10 @@ case "$mode" in
     #   itself runs in ManipulationPlanner.SolvesTheWallSceneWithAValidPath.
     # - test_scenes is not built here (the bundled scenes and the bench CLI: planner runs the
     #   manip tests already cover); ctest lists it as test_scenes_NOT_BUILT.
-    tests=(-E '(Determinism|ValidatorRejects\.|test_scenes_NOT_BUILT$)')
+    # - AlphaZeroStillSolvesTheCageMoreSlowly compares the iterations of twelve Cage solves (six
+    #   seeds, two alphas): a claim about the search, which the Release job checks; here it ran
+    #   past 6 minutes. AlphaZeroStillSolves runs the alpha = 0 code paths under the sanitizers.
+    tests=(-E '(Determinism|ValidatorRejects\.|AlphaZeroStillSolvesTheCageMoreSlowly|test_scenes_NOT_BUILT$)')
     ;;
   thread)
     dir=build-tsan
