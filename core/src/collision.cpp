@@ -525,13 +525,16 @@ double boxGapSquared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b)
 // this much off what it reports.
 constexpr double kDistanceSlack = 1e-5;
 
-// Gaps worth an fcl::distance call: between primitives GJK takes about a microsecond; on the
-// convex pieces of a mesh it scans every vertex (KR5: 3x the plan's time for its certificates).
-// Two boxes are not refined past their separating axes (boxSeparation), which give their
-// distance whenever faces or edges are closest, as a finger's face beside a bar's.
-bool cheapDistance(const fcl::CollisionGeometry<double>& g) {
-  const fcl::NODE_TYPE t = g.getNodeType();
-  return t == fcl::GEOM_BOX || t == fcl::GEOM_SPHERE || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CAPSULE;
+// Pairs whose gap is worth an fcl::distance call: between primitives GJK takes about a
+// microsecond; on the convex pieces of a mesh it scans every vertex (KR5: 3x the plan's time for
+// its certificates). Two boxes are not refined past their separating axes (boxSeparation), which
+// give their distance whenever faces or edges are closest, as a finger's face beside a bar's.
+bool worthDistance(const fcl::CollisionGeometry<double>& a, const fcl::CollisionGeometry<double>& b) {
+  auto primitive = [](fcl::NODE_TYPE t) {
+    return t == fcl::GEOM_BOX || t == fcl::GEOM_SPHERE || t == fcl::GEOM_CYLINDER || t == fcl::GEOM_CAPSULE;
+  };
+  const fcl::NODE_TYPE ta = a.getNodeType(), tb = b.getNodeType();
+  return primitive(ta) && primitive(tb) && !(ta == fcl::GEOM_BOX && tb == fcl::GEOM_BOX);
 }
 
 // Steps a gap lasts when it shrinks by at most `shrink` per step, and, with a local model
@@ -546,6 +549,10 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
 }
 
 }  // namespace
+
+double CollisionContext::Pending::lasts() const {
+  return std::max(gapSteps(gap, shrink, rate.speed, quad), alongAxis);
+}
 
 inline bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
                                        const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion) {
@@ -606,12 +613,10 @@ bool CollisionContext::closePairFree(int kindA, int a, int kindB, int b, bool ov
     }
   }
   if (gap < need) {
-    const fcl::CollisionGeometry<double>& ga = *body(kindA, a).geometry;
-    const fcl::CollisionGeometry<double>& gb = *body(kindB, b).geometry;
-    const bool refine = cheapDistance(ga) && cheapDistance(gb) &&
-                        !(ga.getNodeType() == fcl::GEOM_BOX && gb.getNodeType() == fcl::GEOM_BOX);
-    pending_.push_back({object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, quad,
-                        gap, rate, gapSteps(gap, shrink, speed, quad), 0.0, false, refine});
+    Pending p{object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, quad, gap, rate,
+              0.0, 0.0, false, worthDistance(*body(kindA, a).geometry, *body(kindB, b).geometry)};
+    p.steps = p.lasts();
+    pending_.push_back(p);
   }
   return true;
 }
@@ -766,7 +771,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
           const double across = speedBound(std::abs(axis.dot(p.rate.linear)) + axis.cross(p.rate.angular).norm() * p.rate.reach);
           p.alongAxis = gapSteps(separation, std::numeric_limits<double>::infinity(), across, p.quad);
         }
-        p.steps = std::max(gapSteps(p.gap, p.shrink, p.rate.speed, p.quad), p.alongAxis);
+        p.steps = p.lasts();
         ++left;  // the pair stays pending, with its new bound
         continue;
       }
@@ -779,7 +784,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       fcl::DistanceResultd result;
       fcl::distance(p.a, p.b, request, result);
       p.gap = std::max(p.gap, result.min_distance - kDistanceSlack);
-      p.steps = std::max(gapSteps(p.gap, p.shrink, p.rate.speed, p.quad), p.alongAxis);
+      p.steps = p.lasts();
       steps = std::min(steps, p.steps);
       pending_[best] = pending_[left - 1];
     }

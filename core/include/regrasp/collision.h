@@ -200,6 +200,7 @@ private:
     double alongAxis;               // steps the boxes' separation lasts along its axis (0: unknown)
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
+    double lasts() const;           // steps: the longer of gapSteps and alongAxis
   };
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
