@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include "regrasp/collision.h"
@@ -136,15 +137,17 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
 TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   // Where one body of a pair is fixed to their common ancestor, the other's corners move in its
   // frame by at most v t + rho S t^2 after t steps dq: v from the link velocities at the start,
-  // S the pair's arms . |dq|, rho the rotations between them . |dq|. Every kind of pair: links
-  // against the world, self pairs, a held object against the world and against each link.
+  // S the pair's arms . |dq|, rho the rotations between them . |dq|. Across a unit axis n fixed
+  // to the anchor, a corner leaves its first-order course by at most rho_n S t^2 + rho^2 S t^3 / 6,
+  // rho_n summing |n x turn| over the turning joints between. Every kind of pair: links against
+  // the world, self pairs, a held object against the world and against each link.
   auto scene = bundled(GetParam());
   if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
   const CollisionWorld world(scene);
   ASSERT_TRUE(world.localModel);
   const RobotModel& m = scene->robot;
   KinematicsData ka(m), kb(m);
-  std::vector<Vec3> angular, linear;
+  std::vector<Vec3> angular, linear, turns;
   std::mt19937_64 rng(6);
   std::normal_distribution<double> n(0.0, 1.0);
   const int ee = scene->endEffector;
@@ -162,15 +165,20 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   };
   auto sideLink = [&](int body) { return body >= 0 ? world.linkBodies[body].owner : body == -1 ? ee : 0; };
   auto sideReach = [&](int body) { return body >= 0 ? world.bodyReach[body] : body == -1 ? heldReach : 0.0; };
-  double tightest = 0.0;
+  double tightest = 0.0, tightestAcross = 0.0;
   int tighter = 0, cases = 0, kinds[4] = {0, 0, 0, 0};  // where the model bounds below the lever arms
+  int axes = 0, tighterAcross = 0;  // where the bound across n is below rho S t^2
   for (int trial = 0; trial < 100; ++trial) {
     const VectorX a = uniform(m, rng);
     VectorX dq(m.dof());
     for (int i = 0; i < m.dof(); ++i) dq[i] = 0.004 * n(rng);
     const VectorX step = dq.cwiseAbs();
     forwardKinematics(m, scene->robotBase, a, ka);
-    linkVelocities(m, ka, dq, angular, linear);
+    linkVelocities(m, ka, dq, angular, linear, &turns);
+    // Axes fixed to the anchor (given in the world at the start): the vertical, about which arms
+    // and mobile bases turn, and two random ones.
+    std::vector<Vec3> across{Vec3::UnitZ()};
+    for (int k = 0; k < 2; ++k) across.push_back(Vec3(n(rng), n(rng), n(rng)).normalized());
     for (double t : {1.0, 3.0, 10.0, 30.0}) {
       forwardKinematics(m, scene->robotBase, a + t * dq, kb);
       auto check = [&](int kind, const CollisionWorld::LocalMotion& local, int first, int second, double S) {
@@ -185,10 +193,25 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
         ++cases;
         tighter += bound < S * t;
         const auto pa = sideCorners(ka, moving), pb = sideCorners(kb, moving);
+        const Vec3 linearRate = linear[lm] - linear[la] - angular[la].cross(d), angularRate = angular[lm] - angular[la];
+        const double rho = local.rotations.dot(step);
         for (std::size_t c = 0; c < pa.size(); ++c) {
-          const double moved = (ka.linkPoses[la].inverse() * pa[c] - kb.linkPoses[la].inverse() * pb[c]).norm();
+          const Vec3 shift = kb.linkPoses[la].inverse() * pb[c] - ka.linkPoses[la].inverse() * pa[c];  // anchor frame
+          const double moved = shift.norm();
           EXPECT_LE(moved, bound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
           if (bound > 1e-6) tightest = std::max(tightest, moved / bound);
+          const Vec3 velocity = linearRate + angularRate.cross(pa[c] - ka.linkPoses[lm].translation());  // world
+          for (const Vec3& axis : across) {
+            double rhoAcross = 0.0;
+            for (int j : local.turning) rhoAcross += axis.cross(turns[j]).norm();
+            const double acrossBound = rhoAcross * S * t * t + rho * rho * S * t * t * t / 6.0;
+            const double deviation =
+                std::abs((ka.linkPoses[la].linear().transpose() * axis).dot(shift) - t * axis.dot(velocity));
+            EXPECT_LE(deviation, acrossBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
+            if (acrossBound > 1e-6) tightestAcross = std::max(tightestAcross, deviation / acrossBound);
+            ++axes;
+            tighterAcross += acrossBound < rho * S * t * t;
+          }
         }
       };
       for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
@@ -204,6 +227,10 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   for (int k = 0; k < 4; ++k) EXPECT_GT(kinds[k], 0) << "no pair of kind " << k << " has a local model";
   EXPECT_GT(tightest, 0.5);        // not vacuous: some motion comes within 2x of its bound
   EXPECT_GT(tighter, cases / 4);   // and the model is often the tighter bound
+  EXPECT_GT(tightestAcross, 0.3) << "the bound across an axis, at its tightest";
+  EXPECT_GT(tighterAcross, axes / 10) << "bounds across an axis below rho S t^2";
+  std::printf("[ %s ] across an axis: %d of %d bounds below rho S t^2, tightest at %.2f of its bound\n", GetParam(),
+              tighterAcross, axes, tightestAcross);
 }
 
 TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
@@ -216,7 +243,7 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
       {ObjectState::grasped(heldPose(*scene, 0)), CheckScope::ObjectOnly}};
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int certified = 0, wide = 0, blockedFarther = 0;
+  int certified = 0, wide = 0, lopsided = 0, blockedFarther = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     const auto& [object, scope] = cases[trial % cases.size()];
     const VectorX q = uniform(m, rng);
@@ -225,23 +252,28 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
     for (int i = 0; i < m.dof(); ++i) dir[i] = u(rng);
     const bool carrying = object.kind == ObjectState::Kind::Grasped;
     dir *= 0.01 / metric->displacementBound(VectorX::Zero(m.dof()), dir, carrying);
-    double steps = 0.0;
-    if (!ctx->certifiedValid(q, object, scope, dir, 40.0, steps)) continue;
-    EXPECT_LE(steps, 40.0);
+    Certificate c;
+    if (!ctx->certifiedValid(q, object, scope, dir, 40.0, c)) continue;
+    EXPECT_LE(c.forward, 40.0);
+    EXPECT_LE(c.backward, 40.0);
     ++certified;
-    wide += steps >= 3.0;
+    wide += std::min(c.forward, c.backward) >= 3.0;
+    lopsided += std::max(c.forward, c.backward) >= 2.0 * std::min(c.forward, c.backward) + 1.0;
     for (int k = 0; k < 12; ++k) {
-      const double t = (k < 2 ? (k == 0 ? 1.0 : -1.0) * (1.0 - 1e-9) : u(rng)) * steps;
+      const double f = k < 2 ? 1.0 - 1e-9 : std::abs(u(rng));
+      const double t = k % 2 == 0 ? f * c.forward : -f * c.backward;
       const VectorX p = q + t * dir;
       EXPECT_TRUE(stateValid(*plain, p, object, scope))
-          << GetParam() << ", trial " << trial << ": t = " << t << " of " << steps << " steps, " << plain->lastCollision();
+          << GetParam() << ", trial " << trial << ": t = " << t << " of " << c.forward << " ahead and " << c.backward
+          << " behind, " << plain->lastCollision();
     }
     // Not vacuous: the samples run into obstacles past their certificate.
-    for (double t : {3.0 * steps + 1.0, -3.0 * steps - 1.0})
+    for (double t : {3.0 * c.forward + 1.0, -3.0 * c.backward - 1.0})
       blockedFarther += !stateValid(*plain, q + t * dir, object, scope);
   }
   EXPECT_GT(certified, 300);
   EXPECT_GT(wide, certified / 10) << "certificates of 3 steps or more";
+  EXPECT_GT(lopsided, 0) << "certificates that reach twice as far one way as the other";
   EXPECT_GT(blockedFarther, 10);
   EXPECT_GT(ctx->counters.distanceQueries, 0u);
 }

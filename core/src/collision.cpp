@@ -255,8 +255,8 @@ VectorX relativeArms(const RobotModel& m, int la, double ra, int lb, double rb) 
 // when every moving joint between them lies on one side (the other link is fixed to their common
 // ancestor), that side's link moves in the other's frame along those joints alone. Returns which
 // moves (0: la, 1: lb; -1: both sides move, or a floating joint) and, in `rotations`, the
-// rotations those joints drive per variable.
-int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations) {
+// rotations those joints drive per variable; in `turning`, those joints that turn.
+int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations, std::vector<int>& turning) {
   const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
   auto side = [&](const std::vector<int>& own, const std::vector<int>& other) {
     std::vector<int> out;
@@ -268,6 +268,7 @@ int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations) {
   const std::vector<int> sa = side(a, b), sb = side(b, a);
   if (!sa.empty() && !sb.empty()) return -1;
   rotations = VectorX::Zero(m.dof());
+  turning.clear();
   for (int ji : sa.empty() ? sb : sa) {
     const Joint& j = m.joints()[ji];
     const auto [var, scale] = m.drivingVariable(ji);
@@ -275,6 +276,8 @@ int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations) {
     if (j.type == JointType::Revolute || j.type == JointType::Continuous) rotations[var] += std::abs(scale);
     if (j.type == JointType::Planar) rotations[var + 2] += 1.0;
     if (j.type == JointType::Floating) return -1;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous || j.type == JointType::Planar)
+      turning.push_back(ji);
   }
   return sa.empty() ? 1 : 0;
 }
@@ -311,25 +314,21 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
   return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
 }
 
-double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
-                     Vec3* axis) {
-  // Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
-  // length (the separation along the unit axis). Edge pairs that are nearly parallel are skipped:
-  // their axis is ill-defined, and a skipped axis only loosens the bound.
+namespace {
+
+// Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
+// length (the separation along the unit axis): visit(separation, axis in A's frame) for each of
+// the 15 axes. Edge pairs that are nearly parallel are skipped: their axis is ill-defined, and a
+// skipped axis only loosens the bound.
+template <class Visit>
+void forEachSeparatingAxis(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
+                           Visit&& visit) {
   const Vec3 ea = 0.5 * a.sizes(), eb = 0.5 * b.sizes();
   const Eigen::Matrix3d R = ta.linear().transpose() * tb.linear();
   const Vec3 t = ta.linear().transpose() * (tb * b.center() - ta * a.center());
   const Eigen::Matrix3d absR = R.cwiseAbs();
-  double best = -std::numeric_limits<double>::infinity();
-  Vec3 bestAxis = Vec3::UnitX();  // in A's frame
-  auto consider = [&](double separation, const Vec3& unit) {
-    if (separation > best) {
-      best = separation;
-      bestAxis = unit;
-    }
-  };
-  for (int i = 0; i < 3; ++i) consider(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), Vec3::Unit(i));
-  for (int j = 0; j < 3; ++j) consider(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), R.col(j));
+  for (int i = 0; i < 3; ++i) visit(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), Vec3::Unit(i));
+  for (int j = 0; j < 3; ++j) visit(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), Vec3(R.col(j)));
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
@@ -338,10 +337,24 @@ double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::
       const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
       const double ra = ea[i1] * absR(i2, j) + ea[i2] * absR(i1, j);
       const double rb = eb[j1] * absR(i, j2) + eb[j2] * absR(i, j1);
-      const double separation = (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length;
-      if (separation > best) consider(separation, Vec3::Unit(i).cross(R.col(j)) / length);
+      visit((std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length,
+            Vec3(Vec3::Unit(i).cross(R.col(j)) / length));
     }
   }
+}
+
+}  // namespace
+
+double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
+                     Vec3* axis) {
+  double best = -std::numeric_limits<double>::infinity();
+  Vec3 bestAxis = Vec3::UnitX();  // in A's frame
+  forEachSeparatingAxis(a, ta, b, tb, [&](double separation, const Vec3& unit) {
+    if (separation > best) {
+      best = separation;
+      bestAxis = unit;
+    }
+  });
   if (axis) *axis = ta.linear() * bestAxis;
   return best;
 }
@@ -415,8 +428,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   localModel = std::none_of(m.joints().begin(), m.joints().end(), [](const Joint& j) { return j.type == JointType::Floating; });
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
     LocalMotion world, held;
-    world.moving = oneSidedMotion(m, 0, linkBodies[i].owner, world.rotations);
-    held.moving = oneSidedMotion(m, s.endEffector, linkBodies[i].owner, held.rotations);
+    world.moving = oneSidedMotion(m, 0, linkBodies[i].owner, world.rotations, world.turning);
+    held.moving = oneSidedMotion(m, s.endEffector, linkBodies[i].owner, held.rotations, held.turning);
     bodyLocal.push_back(world);
     heldLocal.push_back(held);
   }
@@ -431,10 +444,10 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   for (const auto& [i, j] : selfPairs) {
     selfArms.push_back(relativeArms(m, linkBodies[i].owner, reach[i], linkBodies[j].owner, reach[j]));
     LocalMotion local;
-    local.moving = oneSidedMotion(m, linkBodies[i].owner, linkBodies[j].owner, local.rotations);
+    local.moving = oneSidedMotion(m, linkBodies[i].owner, linkBodies[j].owner, local.rotations, local.turning);
     selfLocal.push_back(local);
   }
-  heldWorldLocal.moving = oneSidedMotion(m, 0, s.endEffector, heldWorldLocal.rotations);
+  heldWorldLocal.moving = oneSidedMotion(m, 0, s.endEffector, heldWorldLocal.rotations, heldWorldLocal.turning);
   heldWorldBase = relativeArms(m, tool, 0.0, -1, 0.0);
   heldWorldRot = relativeArms(m, tool, 1.0, -1, 0.0) - heldWorldBase;
 
@@ -548,10 +561,55 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
   return steps;
 }
 
+// Steps a separation lasts when it closes by at most speed t + quad t^2 + cubic t^3 after t
+// steps: at most `cap`, found from below to within cap / 16384.
+double polySteps(double separation, double speed, double quad, double cubic, double cap) {
+  auto closed = [&](double t) { return t * (speed + t * (quad + t * cubic)); };
+  if (closed(cap) <= separation) return cap;
+  double lo = 0.0, hi = cap;
+  for (int k = 0; k < 14; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (closed(mid) <= separation ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace
 
 double CollisionContext::Pending::lasts() const {
-  return std::max(gapSteps(gap, shrink, rate.speed, quad), alongAxis);
+  return std::max(gapSteps(gap, shrink, rate.speed, quad), std::min(forward, backward));
+}
+double CollisionContext::Pending::lastsForward() const { return std::max(gapSteps(gap, shrink, rate.speed, quad), forward); }
+double CollisionContext::Pending::lastsBackward() const { return std::max(gapSteps(gap, shrink, rate.speed, quad), backward); }
+
+void CollisionContext::separatingAxes(Pending& p) const {
+  // Along any axis that separates the boxes, only the moving side's motion across it counts: a
+  // hand backing out beside a bar, or a bar carried level over the floor, hardly moves across the
+  // axis that keeps them apart, which need not be the axis of largest separation. A side moving
+  // away along it (a hand lifting off) keeps its separation ahead for far longer than behind.
+  const Pose& ta = p.a->getTransform();
+  const Pose& tb = p.b->getTransform();
+  const Vec3 apart = (p.rate.movingIsA ? 1.0 : -1.0) * (ta * p.boundsA->center() - tb * p.boundsB->center());
+  const double inf = std::numeric_limits<double>::infinity();
+  const double cubic = p.rate.rho * p.rate.rho * p.shrink / 6.0;
+  forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, const Vec3& unit) {
+    if (!(separation > 0.0)) return;
+    p.gap = std::max(p.gap, separation);
+    if (p.rate.speed < 0.0) return;
+    Vec3 axis = ta.linear() * unit;  // from the anchor towards the moving side
+    if (axis.dot(apart) < 0.0) axis = -axis;
+    const double away = axis.dot(p.rate.linear);
+    const double turn = axis.cross(p.rate.angular).norm() * p.rate.reach;
+    double rhoAcross = 0.0;  // the turning joints' rotation across the axis
+    for (int j : *p.rate.turning) rhoAcross += axis.cross(jointTurns_[j]).norm();
+    const double quadAcross = speedBound(rhoAcross * p.shrink);
+    auto lasting = [&](double closing) {
+      const double speed = speedBound(std::max(0.0, closing));
+      return std::max(gapSteps(separation, inf, speed, p.quad), polySteps(separation, speed, quadAcross, cubic, steps_));
+    };
+    p.forward = std::max(p.forward, lasting(turn - away));
+    p.backward = std::max(p.backward, lasting(turn + away));
+  });
 }
 
 inline bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
@@ -614,7 +672,7 @@ bool CollisionContext::closePairFree(int kindA, int a, int kindB, int b, bool ov
   }
   if (gap < need) {
     Pending p{object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, quad, gap, rate,
-              0.0, 0.0, false, worthDistance(*body(kindA, a).geometry, *body(kindB, b).geometry)};
+              0.0, 0.0, 0.0, false, worthDistance(*body(kindA, a).geometry, *body(kindB, b).geometry)};
     p.steps = p.lasts();
     pending_.push_back(p);
   }
@@ -634,6 +692,8 @@ CollisionContext::LocalRate CollisionContext::localModel(const PairMotion& motio
   rate.reach = reach;
   rate.speed = speedBound(rate.linear.norm() + rate.angular.norm() * reach);
   rate.rho = local.rotations.dot(absStep_);
+  rate.movingIsA = (local.moving == 1) == motion.aIsSecond;
+  rate.turning = &local.turning;
   return rate;
 }
 
@@ -641,7 +701,7 @@ bool CollisionContext::robotPairsFree() {
   const auto& bodies = world_.linkBodies;
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     bodyShrink_[i] = shrink(world_.bodyArms[i]);
-    bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i]};
+    bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i], true};
   }
   for (const auto& [i, o] : world_.envPairs)
     if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
@@ -676,7 +736,7 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
   }
   const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
   const int ee = world_.scene().endEffector;
-  const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach} : PairMotion{};
+  const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach, true} : PairMotion{};
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     const int link = world_.linkBodies[i].owner;
     bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
@@ -736,24 +796,26 @@ bool CollisionContext::objectValid(const VectorX& q, const ObjectState& object) 
 }
 
 bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope,
-                                      const VectorX& step, double cap, double& steps) {
+                                      const VectorX& step, double cap, Certificate& certificate) {
   ++counters.checks;
   updateRobot(q);
   steps_ = std::max(0.0, cap);
   absStep_ = step.cwiseAbs();
   local_ = steps_ > 0.0 && world_.localModel;
-  if (local_) linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_);
+  if (local_) linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_, &jointTurns_);
   pending_.clear();
   bool free = true;
   if (scope != CheckScope::ObjectOnly) free = robotPairsFree();
   if (free && scope != CheckScope::RobotOnly) free = objectPairsFree(object);
-  steps = 0.0;
+  certificate = Certificate{};
   if (free) {
     // Boxes and capsules gave each pending pair a lower bound of its gap. Refining them from the
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
-    steps = steps_;
-    for (std::size_t left = pending_.size(); left > 0; --left) {
+    double steps = steps_;
+    double forward = steps_, backward = steps_;  // of the pairs refined to the end
+    std::size_t left = pending_.size();
+    while (left > 0) {
       // The pending pair with the tightest bound (a few are refined, so no full sort).
       std::size_t best = 0;
       for (std::size_t k = 1; k < left; ++k)
@@ -762,18 +824,9 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       if (p.steps >= steps) break;
       if (!p.boxed) {  // the boxes' separation first: a few dozen flops, where GJK iterates
         p.boxed = true;
-        Vec3 axis;
-        const double separation = boxSeparation(*p.boundsA, p.a->getTransform(), *p.boundsB, p.b->getTransform(), &axis);
-        p.gap = std::max(p.gap, separation);
-        // Along the separating axis only the moving side's motion across it counts: a hand
-        // backing out along a bar's face keeps its separation for far longer than its gap says.
-        if (p.rate.speed >= 0.0 && separation > 0.0) {
-          const double across = speedBound(std::abs(axis.dot(p.rate.linear)) + axis.cross(p.rate.angular).norm() * p.rate.reach);
-          p.alongAxis = gapSteps(separation, std::numeric_limits<double>::infinity(), across, p.quad);
-        }
+        separatingAxes(p);
         p.steps = p.lasts();
-        ++left;  // the pair stays pending, with its new bound
-        continue;
+        continue;  // the pair stays pending, with its new bound
       }
       if (!p.refine) {  // its bound is final, and every other one is larger
         steps = p.steps;
@@ -786,9 +839,18 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       p.gap = std::max(p.gap, result.min_distance - kDistanceSlack);
       p.steps = p.lasts();
       steps = std::min(steps, p.steps);
-      pending_[best] = pending_[left - 1];
+      forward = std::min(forward, p.lastsForward());
+      backward = std::min(backward, p.lastsBackward());
+      pending_[best] = pending_[--left];
     }
-    steps = std::max(0.0, steps);
+    // Each way, the pairs left pending hold it no lower than their bounds that way, which are at
+    // least `steps`.
+    for (std::size_t k = 0; k < left; ++k) {
+      forward = std::min(forward, pending_[k].lastsForward());
+      backward = std::min(backward, pending_[k].lastsBackward());
+    }
+    certificate.forward = std::max(0.0, forward);
+    certificate.backward = std::max(0.0, backward);
   }
   steps_ = 0.0;
   local_ = false;

@@ -157,10 +157,11 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
 }
 
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
-                    std::vector<Vec3>& linear) {
+                    std::vector<Vec3>& linear, std::vector<Vec3>* turns) {
   const auto& joints = model.joints();
   angular.assign(model.links().size(), Vec3::Zero());
   linear.assign(model.links().size(), Vec3::Zero());
+  if (turns) turns->assign(joints.size(), Vec3::Zero());
   for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
     const Joint& j = joints[ji];
     const Vec3 origin = data.linkPoses[j.childLink].translation();
@@ -176,6 +177,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
           const Vec3 axis = scale * dq[var] * (f.linear() * j.axis);
           w += axis;
           v += axis.cross(origin - f.translation());
+          if (turns) (*turns)[ji] = axis;
           break;
         }
         case JointType::Prismatic: v += scale * dq[var] * (f.linear() * j.axis); break;
@@ -183,6 +185,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
           const Mat3 r = f.linear() * planarFrame(j);
           v += dq[var] * r.col(0) + dq[var + 1] * r.col(1);  // the turn is about the child's origin
           w += dq[var + 2] * r.col(2);
+          if (turns) (*turns)[ji] = dq[var + 2] * r.col(2);
           break;
         }
         case JointType::Floating: {

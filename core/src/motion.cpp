@@ -117,29 +117,39 @@ VectorX BisectionWalk::state(int index) const {
 }
 
 bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free) {
+  auto known = [&](int j) { return state_[static_cast<std::size_t>(j)] != kUnknown; };
   while (head_ < intervals_.size()) {
-    const auto [lo, hi] = intervals_[head_++];
+    auto [lo, hi] = intervals_[head_++];
+    // Another interval's certificate may have reached into this one: only its unknown middle
+    // is left, and checking the middle of that (not of the index range) wastes less of the
+    // next certificate on states already known.
+    while (hi - lo >= 2 && known(lo + 1)) ++lo;
+    while (hi - lo >= 2 && known(hi - 1)) --hi;
     if (hi - lo < 2) continue;
     const int mid = (lo + hi) / 2;
-    intervals_.emplace_back(lo, mid);
-    intervals_.emplace_back(mid, hi);
-    if (state_[static_cast<std::size_t>(mid)] != kUnknown) continue;
+    if (known(mid)) {  // a certified island inside: split round it
+      intervals_.emplace_back(lo, mid);
+      intervals_.emplace_back(mid, hi);
+      continue;
+    }
     state_[static_cast<std::size_t>(mid)] = kChecked;
     --unknown_;
     last_ = mid;
-    double proven = 0.0;
-    free = ctx.certifiedValid(state(mid), object, scope, step_, std::max(mid - lo, hi - mid), proven);
-    if (free && proven > 0.0) {
-      // The certificate covers states strictly fewer than `proven` sub-steps away.
-      const int k = std::max(0, static_cast<int>(std::ceil(proven)) - 1);
-      for (int j = std::max(1, mid - k); j <= std::min(n_ - 1, mid + k); ++j) {
-        char& st = state_[static_cast<std::size_t>(j)];
-        if (st != kUnknown) continue;
-        st = kCertified;
-        --unknown_;
-        ++ctx.counters.certifiedStates;
-      }
+    Certificate certificate;
+    free = ctx.certifiedValid(state(mid), object, scope, step_, std::max(mid - lo, hi - mid), certificate);
+    // The certificate covers states strictly fewer than its reach away each way; what it leaves
+    // of (lo, hi) on either side is walked next, coarse to fine with every other interval.
+    auto reach = [&](double steps) { return free && steps > 0.0 ? std::max(0, static_cast<int>(std::ceil(steps)) - 1) : 0; };
+    const int back = reach(certificate.backward), ahead = reach(certificate.forward);
+    for (int j = std::max(1, mid - back); j <= std::min(n_ - 1, mid + ahead); ++j) {
+      char& st = state_[static_cast<std::size_t>(j)];
+      if (st != kUnknown) continue;
+      st = kCertified;
+      --unknown_;
+      ++ctx.counters.certifiedStates;
     }
+    intervals_.emplace_back(lo, std::max(lo, mid - back));
+    intervals_.emplace_back(std::min(hi, mid + ahead), hi);
     return true;
   }
   return false;

@@ -75,10 +75,14 @@ public:
   // v t + rho S t^2 in t steps, v their speed at the checked state, S the pair's arms . |dq| and
   // rho = rotations . |dq| over the joints between (each entry of the Hessian of a point's position
   // is at most a lever arm, and vanishes unless a rotation lies above). Not used with a floating
-  // joint, whose Euler-angle rates break that bound.
+  // joint, whose Euler-angle rates break that bound. Across a unit axis n fixed to the anchor,
+  // the points move by at most their speed across n times t, plus rho_n S t^2 + rho^2 S t^3 / 6:
+  // rho_n sums |n x turn| over the turning joints between (a joint turning about n moves no point
+  // across it at second order), and the cubic term covers their axes tilting as t grows.
   struct LocalMotion {
     int moving = -1;   // which of the pair moves in the other's frame (0 first, 1 second), -1 none
     VectorX rotations; // per variable: rotations of the joints between (|mimic scale|)
+    std::vector<int> turning;  // the joints between that turn the moving side
   };
   std::vector<double> bodyReach;                   // per linkBody: farthest point from its link's frame
   std::vector<LocalMotion> bodyLocal;              // per linkBody: (world, body)
@@ -98,6 +102,11 @@ struct CollisionCounters {
   std::uint64_t capsuleCulled = 0; // pairs whose boxes overlap but bounding capsules do not
   std::uint64_t distanceQueries = 0;  // fcl::distance calls refining a certificate
   std::uint64_t certifiedStates = 0;  // motion states proven free by a certificate, not checked
+};
+
+/// How far a free state's certificate reaches along a motion, in steps of it, each way.
+struct Certificate {
+  double forward = 0.0, backward = 0.0;
 };
 
 /// Squared distance between segments p1-q1 and p2-q2 (either may be a point).
@@ -127,15 +136,16 @@ public:
   bool robotValid(const VectorX& q);
   /// Only the pairs involving the object (object/robot, object/obstacles). One check.
   bool objectValid(const VectorX& q, const ObjectState& object);
-  /// Validity under `scope`, with a certificate when q is free: every q + t * step with |t| <
-  /// `steps` (in [0, cap]) is free for the same pairs. It is the smallest over pairs of how many
-  /// steps their gap lasts: gap / (pair arms . |step|), or longer where the pair's local model
-  /// (CollisionWorld::LocalMotion) bounds its motion at q, overall or across the axis separating
-  /// its boxes. Gaps come from world boxes and capsules, then, for the pairs that would otherwise
-  /// hold it below `cap`, from the separating axes of the geometries' oriented bounds and
-  /// (primitives other than two boxes) fcl::distance. One check.
+  /// Validity under `scope`, with a certificate when q is free: every q + t * step with
+  /// -certificate.backward < t < certificate.forward (both in [0, cap]) is free for the same pairs.
+  /// Each way it is the smallest over pairs of how many steps their gap lasts: gap / (pair arms .
+  /// |step|), or longer where the pair's local model (CollisionWorld::LocalMotion) bounds its
+  /// motion at q, overall or across an axis separating its boxes (there, a side moving away lasts
+  /// longer ahead than behind). Gaps come from world boxes and capsules, then, for the pairs that
+  /// would otherwise hold it below `cap`, from the separating axes of the geometries' oriented
+  /// bounds and (primitives other than two boxes) fcl::distance. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
-                      double& steps);
+                      Certificate& certificate);
 
   /// The link pairs among `pairs` whose geometries (scene link shapes included) touch at q,
   /// whatever the pair lists say: how `regrasp disable-pairs` tells which pairs can collide.
@@ -161,6 +171,7 @@ private:
     double firstReach = 0.0;
     int second = 0;
     double secondReach = 0.0;
+    bool aIsSecond = false;  // the pair's first body (pairFree's a) is the second side here
   };
   /// Pair (a, b) free; while certifying, a pair whose gap bound over `shrink` (how much its gap
   /// can shrink per step, 0 when it cannot change) is below steps_ is added to pending_. The
@@ -176,6 +187,8 @@ private:
     double rho = 0.0;
     Vec3 linear = Vec3::Zero(), angular = Vec3::Zero();  // of the moving link's frame, per step
     double reach = 0.0;   // of the moving side's points from that frame
+    bool movingIsA = false;  // the moving side is the pair's first body (pairFree's a)
+    const std::vector<int>* turning = nullptr;  // LocalMotion::turning
   };
   LocalRate localModel(const PairMotion& motion) const;
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
@@ -189,6 +202,7 @@ private:
   VectorX absStep_;                 // |dq| of one step while certifying
   bool local_ = false;              // the local model applies to this check
   std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
+  std::vector<Vec3> jointTurns_;                // per joint: the rotation it adds in one step
   struct Pending {                  // a pair whose gap bound holds the certificate below steps_
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
@@ -196,12 +210,16 @@ private:
     const Eigen::AlignedBox3d* boundsB;
     double shrink, quad, gap;
     LocalRate rate;
-    double steps;                   // how long gap lasts (gapSteps, or along the separating axis)
-    double alongAxis;               // steps the boxes' separation lasts along its axis (0: unknown)
+    double steps;                   // lasts(): how long the pair stays apart both ways
+    double forward, backward;       // steps its boxes stay apart along a separating axis, each way
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
-    double lasts() const;           // steps: the longer of gapSteps and alongAxis
+    double lasts() const;           // steps both ways: the longer of gapSteps and the shorter way
+    double lastsForward() const;    // steps along +step: the longer of gapSteps and forward
+    double lastsBackward() const;   // likewise along -step
   };
+  /// Raises p's gap to its boxes' separation and sets how long that lasts each way.
+  void separatingAxes(Pending& p) const;
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
   std::vector<PairMotion> bodyMotion_;  // per linkBody, likewise

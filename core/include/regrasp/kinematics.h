@@ -27,9 +27,10 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
 
 /// Velocity of every link for the joint-space velocity dq (world frame): `angular[l]` and the
 /// velocity `linear[l]` of the link frame's origin. Requires forwardKinematics first; the same
-/// columns as linkJacobian, summed down the tree in one pass.
+/// columns as linkJacobian, summed down the tree in one pass. `turns` (when given) receives per
+/// joint the rotation it adds (zero for a joint that does not turn its child).
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
-                    std::vector<Vec3>& linear);
+                    std::vector<Vec3>& linear, std::vector<Vec3>* turns = nullptr);
 
 struct IkRequest {
   int link = -1;                 // end-effector link

@@ -35,9 +35,10 @@ struct SegmentCheck {
 };
 
 /// The interior states of the n-step straight motion a -> b in bisection order (the midpoint,
-/// then the quarter points, ...: a colliding motion is rejected ~20x sooner than walking it),
-/// each checked with a certificate (CollisionContext::certifiedValid) and skipped when an
-/// earlier one's certificate proves it free.
+/// then the middles of what its certificate leaves unknown on either side, ...: a colliding
+/// motion is rejected ~20x sooner than walking it), each checked with a certificate
+/// (CollisionContext::certifiedValid) and skipped when an earlier one's certificate proves it
+/// free.
 class BisectionWalk {
 public:
   BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
