@@ -282,7 +282,7 @@ TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
   const RobotModel& m = scene->robot;
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int free = 0, blocked = 0;
+  int free = 0, blocked = 0, endsCertified = 0;
   std::uint64_t states = 0;
   for (int trial = 0; trial < 20000 && (free < 10 || blocked < 10); ++trial) {
     const ObjectState object = trial % 3 == 0   ? ObjectState::absent()
@@ -312,11 +312,21 @@ TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
       states += n - 1;
       EXPECT_LE(ctx->counters.checks - before, static_cast<std::uint64_t>(n - 1));
     }
+    // The same walk after both ends are checked as its ends (BisectionWalk::checkEnd, as the
+    // connection planner checks a query's start and its escape configurations).
+    BisectionWalk walk(m, a, b, n);
+    EXPECT_TRUE(walk.checkEnd(*ctx, object, CheckScope::Full, false));
+    EXPECT_TRUE(walk.checkEnd(*ctx, object, CheckScope::Full, true));
+    endsCertified += (n - 1) - walk.unknown();
+    bool walked = true;
+    for (bool f = true; walked && walk.checkNext(*ctx, object, CheckScope::Full, f);) walked = f;
+    EXPECT_EQ(walked, every) << GetParam() << ", trial " << trial << " (ends checked first)";
   }
   EXPECT_GE(free, 10) << blocked;
   EXPECT_GE(blocked, 10) << free;
-  // Certificates stood in for checks along the free motions.
+  // Certificates stood in for checks along the free motions, the ends' too.
   EXPECT_GT(ctx->counters.certifiedStates, states / 4);
+  EXPECT_GT(endsCertified, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Certificates, ::testing::ValuesIn(kScenes),

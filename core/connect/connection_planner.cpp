@@ -316,12 +316,28 @@ struct ConnectionPlanner::Impl {
     return c == 1;
   }
 
+  /// The query edge u - v, or -1.
+  int queryEdgeBetween(int u, int v) const {
+    for (const auto& [w, e] : extraAdj[u])
+      if (w == v) return e;
+    return -1;
+  }
+  /// A query end (start or goal) or an escape configuration is checked as an end of the motion
+  /// between them, so that its certificate spares that motion the states next to it.
+  bool checkedAsEnd(int end, bool escape) {
+    const int e = queryEdgeBetween(end, escapeNode(end));
+    if (e < 0) return ctx->valid(vertex(escape ? escapeNode(end) : end), query->object);
+    if (progressOf[e] < 0) beginEdge(e);
+    return progress[progressOf[e]].walk.checkEnd(*ctx, query->object, CheckScope::Full, escape);
+  }
+  bool endValid(int end) { return checkedAsEnd(end, false); }
+
   bool nodeValid(int v) {
     NodeLabel& l = nodeLabel[v];
     if (l == NodeLabel::Unknown) {
       bool free;
-      if (v >= roadmap.nodeCount())
-        free = ctx->valid(vertex(v), query->object);  // an escape configuration: all pairs
+      if (v >= roadmap.nodeCount())  // an escape configuration: all pairs
+        free = checkedAsEnd(v == escapeNode(startNode()) ? startNode() : goalNode(), true);
       else
         free = (cullByBoxes && !mayTouchObject(roadmap.nodeBoxes(v))) || ctx->objectValid(roadmap.node(v), query->object);
       l = free ? NodeLabel::Valid : NodeLabel::Invalid;
@@ -450,14 +466,10 @@ struct ConnectionPlanner::Impl {
   /// The retreat - move - approach route through both ends' escape configurations, when all of
   /// it is free: the motion a grasp or a placement calls for, and away from the object.
   bool escapeRoute() {
-    auto edgeTo = [&](int u, int v) {
-      for (const auto& [w, e] : extraAdj[u])
-        if (w == v) return e;
-      return -1;
-    };
     const int es = escapeNode(startNode()), eg = escapeNode(goalNode());
     const std::vector<int> vertices{startNode(), es, eg, goalNode()};
-    const std::vector<int> edges{edgeTo(startNode(), es), edgeTo(es, eg), edgeTo(eg, goalNode())};
+    const std::vector<int> edges{queryEdgeBetween(startNode(), es), queryEdgeBetween(es, eg),
+                                 queryEdgeBetween(eg, goalNode())};
     if (std::find(edges.begin(), edges.end(), -1) != edges.end() || !labelPath(vertices, edges)) return false;
     result.path = {vertex(startNode()), vertex(es), vertex(eg), vertex(goalNode())};
     result.status = ConnectionStatus::Solved;
@@ -550,22 +562,11 @@ struct ConnectionPlanner::Impl {
       ctx = nullptr;
       return result;
     };
-    if (!model.withinBounds(from) || !context.valid(from, q.object)) {
+    if (!model.withinBounds(from)) {
       result.status = ConnectionStatus::InvalidStart;
       return finish();
     }
-    if (!model.withinBounds(to) || !context.valid(to, q.object)) {
-      result.status = ConnectionStatus::InvalidGoal;
-      return finish();
-    }
-    if (metric.distance(from, to) < 1e-12) {
-      result.path = {from, to};
-      result.status = ConnectionStatus::Solved;
-      return finish();
-    }
     resetQuery();
-    nodeLabel[startNode()] = NodeLabel::Valid;
-    nodeLabel[goalNode()] = NodeLabel::Valid;
     // First the route through the escapes (retreat, move, approach): its middle stays clear of
     // the object, where certificates prove long stretches free, and its short ends are what a
     // grasp or a placement calls for. Then the straight motion: when blocked, bisection usually
@@ -574,6 +575,21 @@ struct ConnectionPlanner::Impl {
     addQueryEdge(startNode(), goalNode());
     const int direct = roadmap.edgeCount();
     addEscapes();
+    if (!endValid(startNode())) {
+      result.status = ConnectionStatus::InvalidStart;
+      return finish();
+    }
+    if (!model.withinBounds(to) || !endValid(goalNode())) {
+      result.status = ConnectionStatus::InvalidGoal;
+      return finish();
+    }
+    nodeLabel[startNode()] = NodeLabel::Valid;
+    nodeLabel[goalNode()] = NodeLabel::Valid;
+    if (metric.distance(from, to) < 1e-12) {
+      result.path = {from, to};
+      result.status = ConnectionStatus::Solved;
+      return finish();
+    }
     if (escapeRoute()) return finish();
     beginEdge(direct);
     advanceEdge(direct, std::numeric_limits<std::size_t>::max());

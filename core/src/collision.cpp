@@ -14,8 +14,8 @@ extern "C" {
 }
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <tuple>
 #include <set>
@@ -562,16 +562,12 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
 }
 
 // Steps a separation lasts when it closes by at most speed t + quad t^2 + cubic t^3 after t
-// steps: at most `cap`, found from below to within cap / 16384.
-double polySteps(double separation, double speed, double quad, double cubic, double cap) {
-  auto closed = [&](double t) { return t * (speed + t * (quad + t * cubic)); };
-  if (closed(cap) <= separation) return cap;
-  double lo = 0.0, hi = cap;
-  for (int k = 0; k < 14; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (closed(mid) <= separation ? lo : hi) = mid;
-  }
-  return lo;
+// steps, from below: the quadratic's root t0 bounds it above, and before t0 the cubic term is at
+// most cubic t0 t^2.
+double cubicSteps(double separation, double speed, double quad, double cubic) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double above = gapSteps(separation, inf, speed, quad);
+  return above == inf ? inf : gapSteps(separation, inf, speed, quad + cubic * above);
 }
 
 }  // namespace
@@ -592,24 +588,47 @@ void CollisionContext::separatingAxes(Pending& p) const {
   const Vec3 apart = (p.rate.movingIsA ? 1.0 : -1.0) * (ta * p.boundsA->center() - tb * p.boundsB->center());
   const double inf = std::numeric_limits<double>::infinity();
   const double cubic = p.rate.rho * p.rate.rho * p.shrink / 6.0;
+  // The separating axes, widest first: the widest usually lasts longest, and its lasting lets
+  // most of the others be skipped.
+  std::array<std::pair<double, Vec3>, 15> axes;
+  std::size_t count = 0;
   forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, const Vec3& unit) {
     if (!(separation > 0.0)) return;
-    p.gap = std::max(p.gap, separation);
-    if (p.rate.speed < 0.0) return;
-    Vec3 axis = ta.linear() * unit;  // from the anchor towards the moving side
+    std::size_t k = count++;
+    for (; k > 0 && axes[k - 1].first < separation; --k) axes[k] = axes[k - 1];
+    axes[k] = {separation, unit};
+  });
+  if (count == 0) return;
+  p.gap = std::max(p.gap, axes[0].first);
+  if (p.rate.speed < 0.0) return;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double separation = axes[k].first;
+    Vec3 axis = ta.linear() * axes[k].second;  // from the anchor towards the moving side
     if (axis.dot(apart) < 0.0) axis = -axis;
     const double away = axis.dot(p.rate.linear);
     const double turn = axis.cross(p.rate.angular).norm() * p.rate.reach;
-    double rhoAcross = 0.0;  // the turning joints' rotation across the axis
-    for (int j : *p.rate.turning) rhoAcross += axis.cross(jointTurns_[j]).norm();
-    const double quadAcross = speedBound(rhoAcross * p.shrink);
+    const double closingAhead = speedBound(std::max(0.0, turn - away));
+    const double closingBehind = speedBound(std::max(0.0, turn + away));
+    // Each way it lasts at most separation / closing speed (the first-order term alone): an axis
+    // that cannot beat the best so far either way is left at that.
+    auto most = [&](double closing) { return std::min(steps_, separation / closing); };
+    const bool ahead = most(closingAhead) > p.forward, behind = most(closingBehind) > p.backward;
+    if (!ahead && !behind) continue;
+    double quadAcross = -1.0;  // rho_n S, on demand: the turning joints' rotation across the axis
     auto lasting = [&](double closing) {
-      const double speed = speedBound(std::max(0.0, closing));
-      return std::max(gapSteps(separation, inf, speed, p.quad), polySteps(separation, speed, quadAcross, cubic, steps_));
+      const double quadratic = gapSteps(separation, inf, closing, p.quad);
+      if (quadratic >= steps_) return quadratic;
+      if (quadAcross < 0.0) {
+        double rhoAcross = 0.0;
+        for (int j : *p.rate.turning) rhoAcross += axis.cross(jointTurns_[j]).norm();
+        quadAcross = speedBound(rhoAcross * p.shrink);
+      }
+      if (quadAcross >= p.quad) return quadratic;  // the cubic bound cannot do better
+      return std::max(quadratic, cubicSteps(separation, closing, quadAcross, cubic));
     };
-    p.forward = std::max(p.forward, lasting(turn - away));
-    p.backward = std::max(p.backward, lasting(turn + away));
-  });
+    if (ahead) p.forward = std::max(p.forward, lasting(closingAhead));
+    if (behind) p.backward = std::max(p.backward, lasting(closingBehind));
+  }
 }
 
 inline bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,

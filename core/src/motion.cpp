@@ -155,6 +155,21 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
   return false;
 }
 
+bool BisectionWalk::checkEnd(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool atB) {
+  Certificate certificate;
+  if (!ctx.certifiedValid(atB ? b_ : a_, object, scope, step_, std::max(1, n_ / 2), certificate)) return false;
+  const double steps = atB ? certificate.backward : certificate.forward;
+  const int reach = std::min(n_ - 1, std::max(0, static_cast<int>(std::ceil(steps)) - 1));
+  for (int k = 1; k <= reach; ++k) {
+    char& st = state_[static_cast<std::size_t>(atB ? n_ - k : k)];
+    if (st != kUnknown) continue;
+    st = kCertified;
+    --unknown_;
+    ++ctx.counters.certifiedStates;
+  }
+  return true;
+}
+
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
                   const ObjectState& object, const SegmentCheck& check) {
   const bool carrying = object.kind == ObjectState::Kind::Grasped && check.scope != CheckScope::RobotOnly;

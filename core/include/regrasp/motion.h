@@ -45,6 +45,10 @@ public:
   /// Checks the next state under `scope` and marks the states its certificate proves free
   /// (counted in ctx.counters.certifiedStates); false when none is left. `free` is its verdict.
   bool checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free);
+  /// Checks end a (atB false) or end b of the motion under `scope`, one check whose certificate
+  /// along the motion proves free the interior states next to it: a caller that must check an
+  /// end anyway (a query's start, an escape configuration) spares the walk those states.
+  bool checkEnd(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool atB);
   /// Interior state `index` (1 .. steps() - 1); the last one checked is state(lastChecked()).
   VectorX state(int index) const;
   int lastChecked() const { return last_; }
