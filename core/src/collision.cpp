@@ -588,8 +588,10 @@ void CollisionContext::separatingAxes(Pending& p) const {
   const Vec3 apart = (p.rate.movingIsA ? 1.0 : -1.0) * (ta * p.boundsA->center() - tb * p.boundsB->center());
   const double inf = std::numeric_limits<double>::infinity();
   const double cubic = p.rate.rho * p.rate.rho * p.shrink / 6.0;
-  // The separating axes, widest first: the widest usually lasts longest, and its lasting lets
-  // most of the others be skipped.
+  // The separating axes, widest first: the widest usually lasts longest. Only the two widest
+  // are followed, as a third rarely wins (Cage queries: 17.9 checks each with two, 17.6 with all
+  // fifteen, for 14 % more time).
+  constexpr std::size_t kAxesFollowed = 2;
   std::array<std::pair<double, Vec3>, 15> axes;
   std::size_t count = 0;
   forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, const Vec3& unit) {
@@ -601,7 +603,7 @@ void CollisionContext::separatingAxes(Pending& p) const {
   if (count == 0) return;
   p.gap = std::max(p.gap, axes[0].first);
   if (p.rate.speed < 0.0) return;
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = 0; k < std::min(count, kAxesFollowed); ++k) {
     const double separation = axes[k].first;
     Vec3 axis = ta.linear() * axes[k].second;  // from the anchor towards the moving side
     if (axis.dot(apart) < 0.0) axis = -axis;
