@@ -137,17 +137,10 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
     last_ = mid;
     Certificate certificate;
     free = ctx.certifiedValid(state(mid), object, scope, step_, std::max(mid - lo, hi - mid), certificate);
-    // The certificate covers states strictly fewer than its reach away each way; what it leaves
-    // of (lo, hi) on either side is walked next, coarse to fine with every other interval.
-    auto reach = [&](double steps) { return free && steps > 0.0 ? std::max(0, static_cast<int>(std::ceil(steps)) - 1) : 0; };
-    const int back = reach(certificate.backward), ahead = reach(certificate.forward);
-    for (int j = std::max(1, mid - back); j <= std::min(n_ - 1, mid + ahead); ++j) {
-      char& st = state_[static_cast<std::size_t>(j)];
-      if (st != kUnknown) continue;
-      st = kCertified;
-      --unknown_;
-      ++ctx.counters.certifiedStates;
-    }
+    // What the certificate leaves of (lo, hi) on either side is walked next, coarse to fine with
+    // every other interval.
+    const int back = free ? reach(certificate.backward) : 0, ahead = free ? reach(certificate.forward) : 0;
+    certify(ctx, mid - back, mid + ahead);
     intervals_.emplace_back(lo, std::max(lo, mid - back));
     intervals_.emplace_back(std::min(hi, mid + ahead), hi);
     return true;
@@ -156,18 +149,30 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
 }
 
 bool BisectionWalk::checkEnd(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool atB) {
+  // Capped at half the motion: the walk's first check, at the middle, covers the rest, and a
+  // longer cap makes this check dearer (more pairs to refine) for no fewer checks.
   Certificate certificate;
   if (!ctx.certifiedValid(atB ? b_ : a_, object, scope, step_, std::max(1, n_ / 2), certificate)) return false;
-  const double steps = atB ? certificate.backward : certificate.forward;
-  const int reach = std::min(n_ - 1, std::max(0, static_cast<int>(std::ceil(steps)) - 1));
-  for (int k = 1; k <= reach; ++k) {
-    char& st = state_[static_cast<std::size_t>(atB ? n_ - k : k)];
+  if (atB)
+    certify(ctx, n_ - reach(certificate.backward), n_ - 1);
+  else
+    certify(ctx, 1, reach(certificate.forward));
+  return true;
+}
+
+int BisectionWalk::reach(double steps) {
+  // A certificate covers the states strictly fewer than `steps` sub-steps away.
+  return steps > 0.0 ? std::max(0, static_cast<int>(std::ceil(steps)) - 1) : 0;
+}
+
+void BisectionWalk::certify(CollisionContext& ctx, int first, int last) {
+  for (int j = std::max(1, first); j <= std::min(n_ - 1, last); ++j) {
+    char& st = state_[static_cast<std::size_t>(j)];
     if (st != kUnknown) continue;
     st = kCertified;
     --unknown_;
     ++ctx.counters.certifiedStates;
   }
-  return true;
 }
 
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,

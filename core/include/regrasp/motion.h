@@ -60,6 +60,8 @@ public:
 
 private:
   static constexpr char kUnknown = 0, kChecked = 1, kCertified = 2;
+  static int reach(double steps);                         // states a certificate of `steps` covers
+  void certify(CollisionContext& ctx, int first, int last);  // marks first..last proven free
   const RobotModel* model_;
   VectorX a_, b_;
   VectorX step_;  // (b - a) / n, the short way round for continuous variables
