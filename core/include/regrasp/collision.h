@@ -115,7 +115,8 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
 /// Largest separation of two oriented boxes (local bounds `a`, `b` placed by `ta`, `tb`) along the
 /// 15 axes of the separating-axis test: a lower bound of the distance between anything the boxes
 /// contain, exact when the closest features are a face and anything, or two edges; <= 0 when the
-/// boxes overlap. `axis` (when given) receives that axis, a world unit vector.
+/// boxes overlap. `axis` (when given) receives that axis, a world unit vector. Certificates follow
+/// the same axes (CollisionContext::certifiedValid).
 double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
                      Vec3* axis = nullptr);
 
