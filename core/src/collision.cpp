@@ -572,11 +572,10 @@ double cubicSteps(double separation, double speed, double quad, double cubic) {
 
 }  // namespace
 
-double CollisionContext::Pending::lasts() const {
-  return std::max(gapSteps(gap, shrink, rate.speed, quad), std::min(forward, backward));
-}
-double CollisionContext::Pending::lastsForward() const { return std::max(gapSteps(gap, shrink, rate.speed, quad), forward); }
-double CollisionContext::Pending::lastsBackward() const { return std::max(gapSteps(gap, shrink, rate.speed, quad), backward); }
+double CollisionContext::Pending::gapLasts() const { return gapSteps(gap, shrink, rate.speed, quad); }
+double CollisionContext::Pending::lasts() const { return std::max(gapLasts(), std::min(forward, backward)); }
+double CollisionContext::Pending::lastsForward() const { return std::max(gapLasts(), forward); }
+double CollisionContext::Pending::lastsBackward() const { return std::max(gapLasts(), backward); }
 
 void CollisionContext::separatingAxes(Pending& p) const {
   // Along any axis that separates the boxes, only the moving side's motion across it counts: a

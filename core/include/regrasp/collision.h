@@ -215,8 +215,9 @@ private:
     double forward, backward;       // steps its boxes stay apart along a separating axis, each way
     bool boxed;                     // gap is already at least the boxes' separation
     bool refine;                    // worth an fcl::distance call
-    double lasts() const;           // steps both ways: the longer of gapSteps and the shorter way
-    double lastsForward() const;    // steps along +step: the longer of gapSteps and forward
+    double gapLasts() const;        // steps the gap lasts (gapSteps), whatever the way
+    double lasts() const;           // steps both ways: the longer of gapLasts and the shorter way
+    double lastsForward() const;    // steps along +step: the longer of gapLasts and forward
     double lastsBackward() const;   // likewise along -step
   };
   /// Raises p's gap to its boxes' separation and sets how long that lasts each way.
