@@ -147,7 +147,7 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   ASSERT_TRUE(world.localModel);
   const RobotModel& m = scene->robot;
   KinematicsData ka(m), kb(m);
-  std::vector<Vec3> angular, linear, turns;
+  std::vector<Vec3> angular, linear, turns, angularAcc, linearAcc;
   std::mt19937_64 rng(6);
   std::normal_distribution<double> n(0.0, 1.0);
   const int ee = scene->endEffector;
@@ -168,6 +168,8 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   double tightest = 0.0, tightestAcross = 0.0;
   int tighter = 0, cases = 0, kinds[4] = {0, 0, 0, 0};  // where the model bounds below the lever arms
   int axes = 0, tighterAcross = 0;  // where the bound across n is below rho S t^2
+  double tightestExact = 0.0;
+  int tighterExact = 0;  // where the exact second order and the cubic rest are below rho S t^2
   for (int trial = 0; trial < 100; ++trial) {
     const VectorX a = uniform(m, rng);
     VectorX dq(m.dof());
@@ -175,6 +177,7 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
     const VectorX step = dq.cwiseAbs();
     forwardKinematics(m, scene->robotBase, a, ka);
     linkVelocities(m, ka, dq, angular, linear, &turns);
+    ASSERT_TRUE(linkAccelerations(m, ka, dq, angular, angularAcc, linearAcc));
     // Axes fixed to the anchor (given in the world at the start): the vertical, about which arms
     // and mobile bases turn, and two random ones.
     std::vector<Vec3> across{Vec3::UnitZ()};
@@ -195,6 +198,7 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
         const auto pa = sideCorners(ka, moving), pb = sideCorners(kb, moving);
         const Vec3 linearRate = linear[lm] - linear[la] - angular[la].cross(d), angularRate = angular[lm] - angular[la];
         const double rho = local.rotations.dot(step);
+        const RelativeAcceleration acc(ka, angular, linear, angularAcc, linearAcc, lm, la);
         for (std::size_t c = 0; c < pa.size(); ++c) {
           const Vec3 shift = kb.linkPoses[la].inverse() * pb[c] - ka.linkPoses[la].inverse() * pa[c];  // anchor frame
           const double moved = shift.norm();
@@ -205,10 +209,20 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
             double rhoAcross = 0.0;
             for (int j : local.turning) rhoAcross += axis.cross(turns[j]).norm();
             const double acrossBound = rhoAcross * S * t * t + rho * rho * S * t * t * t / 6.0;
-            const double deviation =
-                std::abs((ka.linkPoses[la].linear().transpose() * axis).dot(shift) - t * axis.dot(velocity));
+            auto deviation0 = [&](const Vec3& n, const Vec3& moved, const Vec3& v) {  // signed, off the first order
+              return (ka.linkPoses[la].linear().transpose() * n).dot(moved) - t * n.dot(v);
+            };
+            const double deviation = std::abs(deviation0(axis, shift, velocity));
             EXPECT_LE(deviation, acrossBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
             if (acrossBound > 1e-6) tightestAcross = std::max(tightestAcross, deviation / acrossBound);
+            // Second order exact at the start: the rest is at most rho^2 S t^3 / 2.
+            const Vec3 r = pa[c] - ka.linkPoses[lm].translation();
+            EXPECT_LE(r.norm(), sideReach(moving) + 1e-9);
+            const double exactBound = 0.5 * rho * rho * S * t * t * t;
+            const double third = std::abs(deviation0(axis, shift, velocity) - 0.5 * t * t * axis.dot(acc.at(r)));
+            EXPECT_LE(third, exactBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
+            if (exactBound > 1e-6) tightestExact = std::max(tightestExact, third / exactBound);
+            tighterExact += std::abs(0.5 * axis.dot(acc.at(r))) + 0.5 * rho * rho * S * t < rho * S;
             ++axes;
             tighterAcross += acrossBound < rho * S * t * t;
           }
@@ -229,8 +243,11 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   EXPECT_GT(tighter, cases / 4);   // and the model is often the tighter bound
   EXPECT_GT(tightestAcross, 0.3) << "the bound across an axis, at its tightest";
   EXPECT_GT(tighterAcross, axes / 10) << "bounds across an axis below rho S t^2";
-  std::printf("[ %s ] across an axis: %d of %d bounds below rho S t^2, tightest at %.2f of its bound\n", GetParam(),
-              tighterAcross, axes, tightestAcross);
+  EXPECT_GT(tightestExact, 0.05) << "the third-order rest, at its tightest";
+  EXPECT_GT(tighterExact, axes / 2) << "exact second-order bounds below rho S t^2";
+  std::printf("[ %s ] across an axis: %d of %d bounds below rho S t^2, tightest at %.2f of its bound; exact second "
+              "order: %d below, the rest at most %.2f of its bound\n",
+              GetParam(), tighterAcross, axes, tightestAcross, tighterExact, tightestExact);
 }
 
 TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {

@@ -106,6 +106,51 @@ TEST(Kinematics, LinkVelocitiesAreTheJacobiansTimesTheMotion) {
   }
 }
 
+TEST(Kinematics, LinkAccelerationsAreSecondDerivativesAlongTheLine) {
+  // Along q + t dq, each link origin's second derivative and its angular velocity's derivative,
+  // against central differences; and a point fixed to one link seen from another's frame (the
+  // Coriolis terms included), whose gradient along an axis matches its acceleration there.
+  for (const RobotModel& m : {arm(), RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {})}) {
+    KinematicsData d(m), dp(m), dm(m);
+    std::mt19937_64 rng(15);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::vector<Vec3> angular, linear, angularAcc, linearAcc, wp, vp, wm, vm;
+    const double h = 1e-4;
+    double largest = 0.0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorX q = randomConfig(m, rng);
+      VectorX dq(m.dof());
+      for (int v = 0; v < m.dof(); ++v) dq[v] = n(rng);
+      forwardKinematics(m, Pose::Identity(), q, d);
+      linkVelocities(m, d, dq, angular, linear);
+      ASSERT_TRUE(linkAccelerations(m, d, dq, angular, angularAcc, linearAcc));
+      forwardKinematics(m, Pose::Identity(), q + h * dq, dp);
+      forwardKinematics(m, Pose::Identity(), q - h * dq, dm);
+      linkVelocities(m, dp, dq, wp, vp);
+      linkVelocities(m, dm, dq, wm, vm);
+      const int links = static_cast<int>(m.links().size());
+      for (int l = 0; l < links; ++l) {
+        const Vec3 fd = (dp.linkPoses[l].translation() - 2.0 * d.linkPoses[l].translation() + dm.linkPoses[l].translation()) / (h * h);
+        EXPECT_LT((fd - linearAcc[l]).norm(), 1e-5 * (1.0 + fd.norm())) << m.links()[l].name;
+        EXPECT_LT(((wp[l] - wm[l]) / (2.0 * h) - angularAcc[l]).norm(), 1e-6) << m.links()[l].name;
+        largest = std::max(largest, linearAcc[l].norm());
+      }
+      const int moving = static_cast<int>(rng() % links), anchor = static_cast<int>(rng() % links);
+      const RelativeAcceleration acc(d, angular, linear, angularAcc, linearAcc, moving, anchor);
+      const Vec3 r(n(rng), n(rng), n(rng));
+      auto seen = [&](const KinematicsData& k) {  // the point, in the anchor's frame
+        const Vec3 local = d.linkPoses[moving].inverse() * (d.linkPoses[moving].translation() + r);
+        return Vec3(k.linkPoses[anchor].inverse() * (k.linkPoses[moving] * local));
+      };
+      const Vec3 fd = d.linkPoses[anchor].linear() * (seen(dp) - 2.0 * seen(d) + seen(dm)) / (h * h);
+      EXPECT_LT((fd - acc.at(r)).norm(), 1e-5 * (1.0 + fd.norm())) << m.links()[moving].name << " from " << m.links()[anchor].name;
+      const Vec3 axis = Vec3(n(rng), n(rng), n(rng)).normalized();
+      EXPECT_NEAR(axis.dot(acc.at(r) - acc.at(Vec3::Zero())), r.dot(acc.gradient(axis)), 1e-9 * (1.0 + fd.norm()));
+    }
+    EXPECT_GT(largest, 0.1);  // not vacuous: the links do accelerate
+  }
+}
+
 TEST(Kinematics, PlanarBaseJacobianMatchesFiniteDifferences) {
   RobotModel m = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
   KinematicsData d(m), d2(m);

@@ -577,7 +577,7 @@ double CollisionContext::Pending::lasts() const { return std::max(gapLasts(), st
 double CollisionContext::Pending::lastsForward() const { return std::max(gapLasts(), forward); }
 double CollisionContext::Pending::lastsBackward() const { return std::max(gapLasts(), backward); }
 
-void CollisionContext::separatingAxes(Pending& p) const {
+void CollisionContext::separatingAxes(Pending& p) {
   // Along any axis that separates the boxes, only the moving side's motion across it counts: a
   // hand backing out beside a bar, or a bar carried level over the floor, hardly moves across the
   // axis that keeps them apart, which need not be the axis of largest separation. A side moving
@@ -616,6 +616,7 @@ void CollisionContext::separatingAxes(Pending& p) const {
     const bool ahead = most(closingAhead) > p.forward, behind = most(closingBehind) > p.backward;
     if (!ahead && !behind) continue;
     double quadAcross = -1.0;  // rho_n S, on demand: the turning joints' rotation across the axis
+    double quadExact = -1.0;   // half the moving points' largest acceleration towards the other side
     auto lasting = [&](double closing) {
       const double quadratic = gapSteps(separation, inf, closing, p.quad);
       if (quadratic >= steps_) return quadratic;
@@ -623,9 +624,15 @@ void CollisionContext::separatingAxes(Pending& p) const {
         double rhoAcross = 0.0;
         for (int j : *p.rate.turning) rhoAcross += axis.cross(jointTurns_[j]).norm();
         quadAcross = speedBound(rhoAcross * p.shrink);
+        quadExact = speedBound(0.5 * std::max(0.0, accelerationTowards(p.rate, -axis)));
       }
-      if (quadAcross >= p.quad) return quadratic;  // the cubic bound cannot do better
-      return std::max(quadratic, cubicSteps(separation, closing, quadAcross, cubic));
+      double best = quadratic;
+      if (quadAcross < p.quad) best = std::max(best, cubicSteps(separation, closing, quadAcross, cubic));
+      // Second order exact at the checked state, third order bounded: each third partial
+      // derivative of a point's position is at most a lever arm and vanishes unless two rotations
+      // lie above, so the third derivative is at most 3 rho^2 S.
+      if (quadExact < p.quad) best = std::max(best, cubicSteps(separation, closing, quadExact, 3.0 * cubic));
+      return best;
     };
     if (ahead) p.forward = std::max(p.forward, lasting(closingAhead));
     if (behind) p.backward = std::max(p.backward, lasting(closingBehind));
@@ -714,7 +721,19 @@ CollisionContext::LocalRate CollisionContext::localModel(const PairMotion& motio
   rate.rho = local.rotations.dot(absStep_);
   rate.movingIsA = (local.moving == 1) == motion.aIsSecond;
   rate.turning = &local.turning;
+  rate.movingLink = moving;
+  rate.anchorLink = anchor;
   return rate;
+}
+
+double CollisionContext::accelerationTowards(const LocalRate& rate, const Vec3& n) {
+  if (!accelerations_) {
+    accelerations_ = linkAccelerations(world_.scene().robot, kin_, *step_, linkAngular_, linkAngularAcc_, linkLinearAcc_);
+    if (!accelerations_) throw std::logic_error("CollisionContext: the local model met a floating joint");
+  }
+  const RelativeAcceleration acc(kin_, linkAngular_, linkLinear_, linkAngularAcc_, linkLinearAcc_, rate.movingLink,
+                                 rate.anchorLink);
+  return n.dot(acc.at(Vec3::Zero())) + acc.gradient(n).norm() * rate.reach;
 }
 
 bool CollisionContext::robotPairsFree() {
@@ -821,6 +840,8 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   updateRobot(q);
   steps_ = std::max(0.0, cap);
   absStep_ = step.cwiseAbs();
+  step_ = &step;
+  accelerations_ = false;
   local_ = steps_ > 0.0 && world_.localModel;
   if (local_) linkVelocities(world_.scene().robot, kin_, step, linkAngular_, linkLinear_, &jointTurns_);
   pending_.clear();
@@ -874,6 +895,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   }
   steps_ = 0.0;
   local_ = false;
+  step_ = nullptr;
   return free;
 }
 

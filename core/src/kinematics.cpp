@@ -1,5 +1,6 @@
 #include "regrasp/kinematics.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -201,6 +202,70 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
     angular[j.childLink] = w;
     linear[j.childLink] = v;
   }
+}
+
+bool linkAccelerations(const RobotModel& model, const KinematicsData& data, const VectorX& dq,
+                       const std::vector<Vec3>& angular, std::vector<Vec3>& angularAcc, std::vector<Vec3>& linearAcc) {
+  const auto& joints = model.joints();
+  if (std::any_of(joints.begin(), joints.end(), [](const Joint& j) { return j.type == JointType::Floating; }))
+    return false;
+  angularAcc.assign(model.links().size(), Vec3::Zero());
+  linearAcc.assign(model.links().size(), Vec3::Zero());
+  for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
+    const Joint& j = joints[ji];
+    // The child's origin is carried by the parent's rotation; a joint's axis and translation
+    // directions are fixed in the parent, so they turn at the parent's rate.
+    const Vec3 r = data.linkPoses[j.childLink].translation() - data.linkPoses[j.parentLink].translation();
+    const Vec3& w = angular[j.parentLink];
+    Vec3 alpha = angularAcc[j.parentLink];
+    Vec3 a = linearAcc[j.parentLink] + alpha.cross(r) + w.cross(w.cross(r));
+    const auto [var, scale] = model.drivingVariable(static_cast<int>(ji));
+    const Pose& f = data.jointFrames[ji];
+    if (var >= 0) {
+      switch (j.type) {
+        case JointType::Fixed:
+        case JointType::Floating: break;
+        case JointType::Revolute:
+        case JointType::Continuous:  // its axis passes through the child's origin
+          alpha += w.cross(scale * dq[var] * (f.linear() * j.axis));
+          break;
+        case JointType::Prismatic: a += 2.0 * w.cross(scale * dq[var] * (f.linear() * j.axis)); break;
+        case JointType::Planar: {  // translation in the plane, then the turn about the child's origin
+          const Mat3 p = f.linear() * planarFrame(j);
+          a += 2.0 * w.cross(dq[var] * p.col(0) + dq[var + 1] * p.col(1));
+          alpha += w.cross(dq[var + 2] * p.col(2));
+          break;
+        }
+      }
+    }
+    angularAcc[j.childLink] = alpha;
+    linearAcc[j.childLink] = a;
+  }
+  return true;
+}
+
+RelativeAcceleration::RelativeAcceleration(const KinematicsData& data, const std::vector<Vec3>& angular,
+                                           const std::vector<Vec3>& linear, const std::vector<Vec3>& angularAcc,
+                                           const std::vector<Vec3>& linearAcc, int moving, int anchor)
+    : omegaMoving_(angular[moving]), omegaAnchor_(angular[anchor]),
+      alpha_(angularAcc[moving] - angularAcc[anchor]), delta_(angular[moving] - angular[anchor]) {
+  // a_rel = a_p - a_A - alpha_A x d - w_A x (w_A x d) - 2 w_A x v_rel, d = p - o_A.
+  const Vec3 d = data.linkPoses[moving].translation() - data.linkPoses[anchor].translation();
+  const Vec3& wA = omegaAnchor_;
+  const Vec3 velocity = linear[moving] - linear[anchor] - wA.cross(d);
+  origin_ = linearAcc[moving] - linearAcc[anchor] - angularAcc[anchor].cross(d) - wA.cross(wA.cross(d)) -
+            2.0 * wA.cross(velocity);
+}
+
+Vec3 RelativeAcceleration::at(const Vec3& r) const {
+  const Vec3 &wM = omegaMoving_, &wA = omegaAnchor_;
+  return origin_ + alpha_.cross(r) + wM.cross(wM.cross(r)) - wA.cross(wA.cross(r)) - 2.0 * wA.cross(delta_.cross(r));
+}
+
+Vec3 RelativeAcceleration::gradient(const Vec3& n) const {
+  const Vec3 &wM = omegaMoving_, &wA = omegaAnchor_;
+  return n.cross(alpha_) + n.dot(wM) * wM - wM.squaredNorm() * n - n.dot(wA) * wA + wA.squaredNorm() * n -
+         2.0 * n.cross(wA).cross(delta_);
 }
 
 namespace {

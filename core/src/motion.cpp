@@ -119,30 +119,36 @@ VectorX BisectionWalk::state(int index) const {
 bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free) {
   auto known = [&](int j) { return state_[static_cast<std::size_t>(j)] != kUnknown; };
   while (head_ < intervals_.size()) {
-    auto [lo, hi] = intervals_[head_++];
+    const Interval interval = intervals_[head_++];
+    int lo = interval.lo, hi = interval.hi;
     // Another interval's certificate may have reached into this one: only its unknown middle
     // is left, and checking the middle of that (not of the index range) wastes less of the
     // next certificate on states already known.
     while (hi - lo >= 2 && known(lo + 1)) ++lo;
     while (hi - lo >= 2 && known(hi - 1)) --hi;
     if (hi - lo < 2) continue;
-    const int mid = (lo + hi) / 2;
+    int mid = (lo + hi) / 2;
+    // When a certificate like its neighbour's cannot cover the whole interval from its middle,
+    // the check goes that far from the neighbour: one piece is left, not two (a motion in the
+    // open, whose certificates reach about as far all along it, takes half as many checks).
+    const int r = interval.reach;
+    if (r > 0 && hi - lo - 1 > 2 * r + 1 && hi - lo - 1 <= 4 * r + 2) mid = interval.nearHi ? hi - 1 - r : lo + 1 + r;
     if (known(mid)) {  // a certified island inside: split round it
-      intervals_.emplace_back(lo, mid);
-      intervals_.emplace_back(mid, hi);
+      intervals_.push_back({lo, mid});
+      intervals_.push_back({mid, hi});
       continue;
     }
     state_[static_cast<std::size_t>(mid)] = kChecked;
     --unknown_;
     last_ = mid;
     Certificate certificate;
-    free = ctx.certifiedValid(state(mid), object, scope, step_, std::max(mid - lo, hi - mid), certificate);
+    free = ctx.certifiedValid(state(mid), object, scope, step_, std::min(kCap, std::max(mid - lo, hi - mid)), certificate);
     // What the certificate leaves of (lo, hi) on either side is walked next, coarse to fine with
     // every other interval.
     const int back = free ? reach(certificate.backward) : 0, ahead = free ? reach(certificate.forward) : 0;
     certify(ctx, mid - back, mid + ahead);
-    intervals_.emplace_back(lo, std::max(lo, mid - back));
-    intervals_.emplace_back(std::min(hi, mid + ahead), hi);
+    intervals_.push_back({lo, std::max(lo, mid - back), back, true});
+    intervals_.push_back({std::min(hi, mid + ahead), hi, ahead, false});
     return true;
   }
   return false;

@@ -190,8 +190,12 @@ private:
     double reach = 0.0;   // of the moving side's points from that frame
     bool movingIsA = false;  // the moving side is the pair's first body (pairFree's a)
     const std::vector<int>* turning = nullptr;  // LocalMotion::turning
+    int movingLink = 0, anchorLink = 0;         // the links whose frames the two sides lie in
   };
   LocalRate localModel(const PairMotion& motion) const;
+  /// The largest acceleration along n, per step squared, of the moving side's points (within
+  /// rate.reach of its link's frame) in the other side's frame, at the checked state.
+  double accelerationTowards(const LocalRate& rate, const Vec3& n);
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
@@ -204,6 +208,9 @@ private:
   bool local_ = false;              // the local model applies to this check
   std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
   std::vector<Vec3> jointTurns_;                // per joint: the rotation it adds in one step
+  const VectorX* step_ = nullptr;               // dq of one step while certifying
+  std::vector<Vec3> linkAngularAcc_, linkLinearAcc_;  // link accelerations along it, once asked for
+  bool accelerations_ = false;                  // they are this check's
   struct Pending {                  // a pair whose gap bound holds the certificate below steps_
     const fcl::CollisionObject<double>* a;
     const fcl::CollisionObject<double>* b;
@@ -221,7 +228,7 @@ private:
     double lastsBackward() const;   // likewise along -step
   };
   /// Raises p's gap to its boxes' separation and sets how long that lasts each way.
-  void separatingAxes(Pending& p) const;
+  void separatingAxes(Pending& p);
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
   std::vector<PairMotion> bodyMotion_;  // per linkBody, likewise

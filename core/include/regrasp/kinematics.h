@@ -32,6 +32,30 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
                     std::vector<Vec3>& linear, std::vector<Vec3>* turns = nullptr);
 
+/// Acceleration of every link along the joint-space line q + t dq at t = 0 (world frame, the
+/// joint rates constant): `angularAcc[l]` and the acceleration `linearAcc[l]` of the link frame's
+/// origin, from the velocities `angular` linkVelocities gave for the same dq. False (and nothing
+/// set) for a robot with a floating joint, whose Euler-angle rates do not make a straight line.
+bool linkAccelerations(const RobotModel& model, const KinematicsData& data, const VectorX& dq,
+                       const std::vector<Vec3>& angular, std::vector<Vec3>& angularAcc, std::vector<Vec3>& linearAcc);
+
+/// Second-order motion of the points fixed to link `moving`, seen in link `anchor`'s frame, along
+/// the line q + t dq at t = 0 (world coordinates; the Coriolis theorem on the links' world rates).
+/// For the point o + r, o the moving link's origin, at(r) is its second derivative, and
+/// n . at(r) = n . at(0) + r . gradient(n): so over points within R of o, n . at(r) lies within
+/// gradient(n).norm() R of n . at(0).
+class RelativeAcceleration {
+public:
+  RelativeAcceleration(const KinematicsData& data, const std::vector<Vec3>& angular, const std::vector<Vec3>& linear,
+                       const std::vector<Vec3>& angularAcc, const std::vector<Vec3>& linearAcc, int moving, int anchor);
+  Vec3 at(const Vec3& r) const;
+  Vec3 gradient(const Vec3& n) const;
+
+private:
+  Vec3 origin_;                  // at(0)
+  Vec3 omegaMoving_, omegaAnchor_, alpha_, delta_;  // the moving and anchor links' rates, alpha and omega relative
+};
+
 struct IkRequest {
   int link = -1;                 // end-effector link
   Pose tip = Pose::Identity();   // tool frame on that link

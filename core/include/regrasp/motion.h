@@ -60,6 +60,10 @@ public:
 
 private:
   static constexpr char kUnknown = 0, kChecked = 1, kCertified = 2;
+  // The most steps a check's certificate is asked to reach each way: the farther it is asked to
+  // reach, the more pairs it must model and refine, and past this a check costs more than the
+  // checks it spares (Cage queries: 0.049 ms at 32, 0.060 ms uncapped, for 18.0 and 17.4 checks).
+  static constexpr int kCap = 32;
   static int reach(double steps);                         // states a certificate of `steps` covers
   void certify(CollisionContext& ctx, int first, int last);  // marks first..last proven free
   const RobotModel* model_;
@@ -69,7 +73,12 @@ private:
   int unknown_;
   int last_ = -1;
   std::vector<char> state_;
-  std::vector<std::pair<int, int>> intervals_;
+  struct Interval {
+    int lo, hi;     // unknown states lie strictly between
+    int reach = 0;  // states the certificate beside it covered that way (0: none known)
+    bool nearHi = false;  // that certificate lies at hi, not lo
+  };
+  std::vector<Interval> intervals_;
   std::size_t head_ = 0;
 };
 
