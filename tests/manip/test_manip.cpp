@@ -268,7 +268,7 @@ TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
   // Iterations count expansions, which the check budgets make machine-independent. One seed can
   // go either way (seed 1: 65 at alpha 0 against 70 at 0.9); over six the gap is wide (450
   // against 304 with the certificates' local model, 691 against 444 at 5b2ed0e, 681 against 489
-  // at 2579aa2).
+  // at 2579aa2, 1,048 against 292 at d609381).
   int zeroIterations = 0, ninetyIterations = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const PlanResult zero = solve(0.0, seed), ninety = solve(0.9, seed);
