@@ -128,9 +128,9 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
     while (hi - lo >= 2 && known(hi - 1)) --hi;
     if (hi - lo < 2) continue;
     int mid = (lo + hi) / 2;
-    // When a certificate like its neighbour's cannot cover the whole interval from its middle,
-    // the check goes that far from the neighbour: one piece is left, not two (a motion in the
-    // open, whose certificates reach about as far all along it, takes half as many checks).
+    // When a certificate like its neighbour's could not cover the interval from its middle but
+    // two could, the check goes that far in from the neighbour: one piece is left, not two, and
+    // one check covers it (along a motion in the open certificates reach about as far all along).
     const int r = interval.reach;
     if (r > 0 && hi - lo - 1 > 2 * r + 1 && hi - lo - 1 <= 4 * r + 2) mid = interval.nearHi ? hi - 1 - r : lo + 1 + r;
     if (known(mid)) {  // a certified island inside: split round it
