@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "regrasp/kinematics.h"
 #include "test_support.h"
@@ -12,6 +13,18 @@ using namespace regrasp::test;
 namespace {
 
 RobotModel arm() { return RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_arm.urdf"), {}); }
+
+// The arm and the mobile arm (planar base), for the tests of motion along a joint-space line.
+std::vector<RobotModel> armAndMobileArm() {
+  return {arm(), RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {})};
+}
+
+// A random joint-space direction, one normal draw per variable.
+VectorX randomMotion(const RobotModel& m, std::mt19937_64& rng, std::normal_distribution<double>& n) {
+  VectorX dq(m.dof());
+  for (int v = 0; v < m.dof(); ++v) dq[v] = n(rng);
+  return dq;
+}
 
 // The published UR5 forward kinematics: standard Denavit-Hartenberg parameters.
 Pose ur5DhForward(const VectorX& q) {
@@ -86,15 +99,14 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
 
 TEST(Kinematics, LinkVelocitiesAreTheJacobiansTimesTheMotion) {
   // The arm and the mobile arm (planar base); a random motion dq at random states.
-  for (const RobotModel& m : {arm(), RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {})}) {
+  for (const RobotModel& m : armAndMobileArm()) {
     KinematicsData d(m);
     std::mt19937_64 rng(14);
     std::normal_distribution<double> n(0.0, 1.0);
     std::vector<Vec3> angular, linear;
     for (int trial = 0; trial < 20; ++trial) {
       const VectorX q = randomConfig(m, rng);
-      VectorX dq(m.dof());
-      for (int v = 0; v < m.dof(); ++v) dq[v] = n(rng);
+      const VectorX dq = randomMotion(m, rng, n);
       forwardKinematics(m, Pose::Identity(), q, d);
       linkVelocities(m, d, dq, angular, linear);
       for (std::size_t l = 0; l < m.links().size(); ++l) {
@@ -110,7 +122,7 @@ TEST(Kinematics, LinkAccelerationsAreSecondDerivativesAlongTheLine) {
   // Along q + t dq, each link origin's second derivative and its angular velocity's derivative,
   // against central differences; and a point fixed to one link seen from another's frame (the
   // Coriolis terms included), whose gradient along an axis matches its acceleration there.
-  for (const RobotModel& m : {arm(), RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {})}) {
+  for (const RobotModel& m : armAndMobileArm()) {
     KinematicsData d(m), dp(m), dm(m);
     std::mt19937_64 rng(15);
     std::normal_distribution<double> n(0.0, 1.0);
@@ -119,8 +131,7 @@ TEST(Kinematics, LinkAccelerationsAreSecondDerivativesAlongTheLine) {
     double largest = 0.0;
     for (int trial = 0; trial < 20; ++trial) {
       const VectorX q = randomConfig(m, rng);
-      VectorX dq(m.dof());
-      for (int v = 0; v < m.dof(); ++v) dq[v] = n(rng);
+      const VectorX dq = randomMotion(m, rng, n);
       forwardKinematics(m, Pose::Identity(), q, d);
       linkVelocities(m, d, dq, angular, linear);
       ASSERT_TRUE(linkAccelerations(m, d, dq, angular, angularAcc, linearAcc));
