@@ -209,17 +209,15 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
             double rhoAcross = 0.0;
             for (int j : local.turning) rhoAcross += axis.cross(turns[j]).norm();
             const double acrossBound = rhoAcross * S * t * t + rho * rho * S * t * t * t / 6.0;
-            auto deviation0 = [&](const Vec3& n, const Vec3& moved, const Vec3& v) {  // signed, off the first order
-              return (ka.linkPoses[la].linear().transpose() * n).dot(moved) - t * n.dot(v);
-            };
-            const double deviation = std::abs(deviation0(axis, shift, velocity));
+            const double offCourse = (ka.linkPoses[la].linear().transpose() * axis).dot(shift) - t * axis.dot(velocity);
+            const double deviation = std::abs(offCourse);
             EXPECT_LE(deviation, acrossBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
             if (acrossBound > 1e-6) tightestAcross = std::max(tightestAcross, deviation / acrossBound);
             // Second order exact at the start: the rest is at most rho^2 S t^3 / 2.
             const Vec3 r = pa[c] - ka.linkPoses[lm].translation();
             EXPECT_LE(r.norm(), sideReach(moving) + 1e-9);
             const double exactBound = 0.5 * rho * rho * S * t * t * t;
-            const double third = std::abs(deviation0(axis, shift, velocity) - 0.5 * t * t * axis.dot(acc.at(r)));
+            const double third = std::abs(offCourse - 0.5 * t * t * axis.dot(acc.at(r)));
             EXPECT_LE(third, exactBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
             if (exactBound > 1e-6) tightestExact = std::max(tightestExact, third / exactBound);
             tighterExact += std::abs(0.5 * axis.dot(acc.at(r))) + 0.5 * rho * rho * S * t < rho * S;
