@@ -216,6 +216,8 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
             // Second order exact at the start: the rest is at most rho^2 S t^3 / 2.
             const Vec3 r = pa[c] - ka.linkPoses[lm].translation();
             EXPECT_LE(r.norm(), sideReach(moving) + 1e-9);
+            for (const Vec3& n : {axis, Vec3(-axis)})  // what the certificates take for the side's points
+              EXPECT_LE(n.dot(acc.at(r)), acc.largestAlong(n, sideReach(moving)) + 1e-12);
             const double exactBound = 0.5 * rho * rho * S * t * t * t;
             const double third = std::abs(offCourse - 0.5 * t * t * axis.dot(acc.at(r)));
             EXPECT_LE(third, exactBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
@@ -291,6 +293,65 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
   EXPECT_GT(lopsided, 0) << "certificates that reach twice as far one way as the other";
   EXPECT_GT(blockedFarther, 10);
   EXPECT_GT(ctx->counters.distanceQueries, 0u);
+}
+
+TEST_P(CertifiedMotions, CertificatesEndBeforeTheFirstContact) {
+  // Along a random straight motion from a free state, the first contact found by stepping (then
+  // bisecting to a thousandth of a step) bounds where the certificate may reach: a bound that
+  // missed how the motion curves towards an obstacle would reach past it.
+  const RobotModel& m = scene->robot;
+  const std::vector<std::pair<ObjectState, CheckScope>> cases{
+      {ObjectState::absent(), CheckScope::RobotOnly},
+      {ObjectState::placed(resting), CheckScope::Full},
+      {ObjectState::grasped(heldPose(*scene, 0)), CheckScope::Full}};
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr double kCap = 40.0;
+  int contacts = 0, close = 0;
+  auto direction = [&](const ObjectState& object) {  // moving no point more than 1 cm
+    VectorX dir(m.dof());
+    for (int i = 0; i < m.dof(); ++i) dir[i] = u(rng);
+    return VectorX(dir * (0.01 / metric->displacementBound(VectorX::Zero(m.dof()), dir,
+                                                             object.kind == ObjectState::Kind::Grasped)));
+  };
+  // The first contact along q + t dir, 0 < t <= kCap, to a thousandth of a step (-1: none); the
+  // last free t before it in `free`.
+  auto firstContact = [&](const VectorX& q, const VectorX& dir, const ObjectState& object, CheckScope scope, double& free) {
+    double hit = -1.0;
+    free = 0.0;
+    for (double t = 0.25; t <= kCap && hit < 0.0; t += 0.25) (stateValid(*plain, q + t * dir, object, scope) ? free : hit) = t;
+    while (hit > 0.0 && hit - free > 1e-3) {
+      const double t = 0.5 * (free + hit);
+      (stateValid(*plain, q + t * dir, object, scope) ? free : hit) = t;
+    }
+    return hit;
+  };
+  for (int trial = 0; trial < 3000; ++trial) {
+    const auto& [object, scope] = cases[trial % cases.size()];
+    VectorX q = uniform(m, rng);
+    if (!stateValid(*plain, q, object, scope)) continue;
+    // The odd trials start a fraction of a step from a contact and leave in a new direction, where
+    // how the motion curves matters most.
+    if (trial % 2 == 1) {
+      const VectorX towards = direction(object);
+      double free = 0.0;
+      if (firstContact(q, towards, object, scope, free) > 0.0) q += std::max(0.0, free - 0.3) * towards;
+    }
+    for (const double sign : {1.0, -1.0}) {
+      const VectorX dir = sign * direction(object);
+      Certificate c;
+      if (!ctx->certifiedValid(q, object, scope, dir, kCap, c)) break;
+      double free = 0.0;
+      const double hit = firstContact(q, dir, object, scope, free);
+      if (hit < 0.0) continue;
+      ++contacts;
+      EXPECT_LE(c.forward, hit) << GetParam() << ", trial " << trial << ": " << plain->lastCollision();
+      close += c.forward > 0.5 * hit;
+    }
+  }
+  EXPECT_GT(contacts, 50);
+  EXPECT_GT(close, contacts / 20) << "certificates reaching past half the way to the contact";
+  std::printf("[ %s ] %d contacts; %d certificates past half the way to them\n", GetParam(), contacts, close);
 }
 
 TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {

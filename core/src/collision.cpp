@@ -733,7 +733,7 @@ double CollisionContext::accelerationTowards(const LocalRate& rate, const Vec3& 
   }
   const RelativeAcceleration acc(kin_, linkAngular_, linkLinear_, linkAngularAcc_, linkLinearAcc_, rate.movingLink,
                                  rate.anchorLink);
-  return n.dot(acc.at(Vec3::Zero())) + acc.gradient(n).norm() * rate.reach;
+  return acc.largestAlong(n, rate.reach);
 }
 
 bool CollisionContext::robotPairsFree() {

@@ -50,6 +50,8 @@ public:
                        const std::vector<Vec3>& angularAcc, const std::vector<Vec3>& linearAcc, int moving, int anchor);
   Vec3 at(const Vec3& r) const;
   Vec3 gradient(const Vec3& n) const;
+  /// The largest n . at(r) over the points within `reach` of o.
+  double largestAlong(const Vec3& n, double reach) const { return n.dot(origin_) + gradient(n).norm() * reach; }
 
 private:
   Vec3 origin_;                  // at(0)
