@@ -17,6 +17,7 @@ extern "C" {
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 #include <set>
 #include <stdexcept>
@@ -587,6 +588,7 @@ void CollisionContext::separatingAxes(Pending& p) {
   const Vec3 apart = (p.rate.movingIsA ? 1.0 : -1.0) * (ta * p.boundsA->center() - tb * p.boundsB->center());
   const double inf = std::numeric_limits<double>::infinity();
   const double cubic = p.rate.rho * p.rate.rho * p.shrink / 6.0;
+  std::optional<RelativeAcceleration> acceleration;  // the pair's, for every axis followed
   // The separating axes, widest first: the widest usually lasts longest. Only the two widest
   // are followed, as a third rarely wins (Cage queries: 17.9 checks each with two, 17.6 with all
   // fifteen, for 14 % more time).
@@ -624,7 +626,8 @@ void CollisionContext::separatingAxes(Pending& p) {
         double rhoAcross = 0.0;
         for (int j : *p.rate.turning) rhoAcross += axis.cross(jointTurns_[j]).norm();
         quadAcross = speedBound(rhoAcross * p.shrink);
-        quadExact = speedBound(0.5 * std::max(0.0, accelerationTowards(p.rate, -axis)));
+        if (!acceleration) acceleration = relativeAcceleration(p.rate);
+        quadExact = speedBound(0.5 * std::max(0.0, acceleration->largestAlong(-axis, p.rate.reach)));
       }
       double best = quadratic;
       if (quadAcross < p.quad) best = std::max(best, cubicSteps(separation, closing, quadAcross, cubic));
@@ -726,14 +729,13 @@ CollisionContext::LocalRate CollisionContext::localModel(const PairMotion& motio
   return rate;
 }
 
-double CollisionContext::accelerationTowards(const LocalRate& rate, const Vec3& n) {
+RelativeAcceleration CollisionContext::relativeAcceleration(const LocalRate& rate) {
   if (!accelerations_) {
     accelerations_ = linkAccelerations(world_.scene().robot, kin_, *step_, linkAngular_, linkAngularAcc_, linkLinearAcc_);
     if (!accelerations_) throw std::logic_error("CollisionContext: the local model met a floating joint");
   }
-  const RelativeAcceleration acc(kin_, linkAngular_, linkLinear_, linkAngularAcc_, linkLinearAcc_, rate.movingLink,
-                                 rate.anchorLink);
-  return acc.largestAlong(n, rate.reach);
+  return RelativeAcceleration(kin_, linkAngular_, linkLinear_, linkAngularAcc_, linkLinearAcc_, rate.movingLink,
+                              rate.anchorLink);
 }
 
 bool CollisionContext::robotPairsFree() {

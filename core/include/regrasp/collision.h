@@ -193,9 +193,9 @@ private:
     int movingLink = 0, anchorLink = 0;         // the links whose frames the two sides lie in
   };
   LocalRate localModel(const PairMotion& motion) const;
-  /// The largest acceleration along n, per step squared, of the moving side's points (within
-  /// rate.reach of its link's frame) in the other side's frame, at the checked state.
-  double accelerationTowards(const LocalRate& rate, const Vec3& n);
+  /// How the moving side's points accelerate in the other side's frame at the checked state,
+  /// per step squared (the links' accelerations are computed once per check, when first asked).
+  RelativeAcceleration relativeAcceleration(const LocalRate& rate);
   double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
   const CollisionWorld& world_;
   KinematicsData kin_;
