@@ -391,10 +391,13 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
       if (lg.link == static_cast<int>(li)) add(lg.geometry, false);
   }
   for (std::size_t oi = 0; oi < s.obstacles.size(); ++oi) {
+    obstacleGroups.push_back({static_cast<int>(obstacleBodies.size()),
+                              static_cast<int>(obstacleBodies.size() + s.obstacles[oi].geometries.size()), {}});
     for (const auto& g : s.obstacles[oi].geometries) {
       obstacleBodies.push_back({makeGeometry(g.shape), g.origin, g.shape.localBounds(), static_cast<int>(oi)});
       obstaclePoses.push_back(s.obstacles[oi].pose * g.origin);
       obstacleWorldBounds.push_back(worldBox(obstaclePoses.back(), g.shape.localBounds()));
+      obstacleGroups.back().bounds.extend(obstacleWorldBounds.back());
     }
   }
   for (const auto& g : s.object.geometries)
@@ -451,6 +454,12 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   heldWorldLocal.moving = oneSidedMotion(m, 0, s.endEffector, heldWorldLocal.rotations, heldWorldLocal.turning);
   heldWorldBase = relativeArms(m, tool, 0.0, -1, 0.0);
   heldWorldRot = relativeArms(m, tool, 1.0, -1, 0.0) - heldWorldBase;
+  armRows.resize(static_cast<Eigen::Index>(3 * linkBodies.size() + selfPairs.size() + 2), m.dof());
+  Eigen::Index row = 0;
+  for (const auto* arms : {&bodyArms, &selfArms, &heldBase, &heldRot})
+    for (const VectorX& a : *arms) armRows.row(row++) = a.transpose();
+  armRows.row(row++) = heldWorldBase.transpose();
+  armRows.row(row++) = heldWorldRot.transpose();
 
   // Links that no variable moves keep one pose: check them against the obstacles once, here.
   // A fixed base resting on the floor is common; such a contact is reported, not fatal.
@@ -482,7 +491,13 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
       if (level && (box.max().z() < obstacleWorldBounds[o].min().z() || box.min().z() > obstacleWorldBounds[o].max().z()))
         continue;
       if (moves) {
+        const int owner = obstacleBodies[o].owner;
+        if (envGroups.empty() || envPairs.back().first != static_cast<int>(i) ||
+            obstacleBodies[envPairs.back().second].owner != owner)
+          envGroups.push_back({static_cast<int>(envPairs.size()), static_cast<int>(envPairs.size()), {}});
         envPairs.emplace_back(static_cast<int>(i), static_cast<int>(o));
+        envGroups.back().end = static_cast<int>(envPairs.size());
+        envGroups.back().bounds.extend(obstacleWorldBounds[o]);
         continue;
       }
       fcl::CollisionObjectd a(linkBodies[i].geometry, kin.linkPoses[link] * linkBodies[i].origin);
@@ -738,20 +753,35 @@ RelativeAcceleration CollisionContext::relativeAcceleration(const LocalRate& rat
                               rate.anchorLink);
 }
 
+bool CollisionContext::groupClear(const Eigen::AlignedBox3d& box, const Eigen::AlignedBox3d& bounds,
+                                  double shrink) const {
+  if (box.intersects(bounds)) return false;
+  const double need = shrink * steps_;
+  return need <= 0.0 || boxGapSquared(box, bounds) >= need * need;
+}
+
 bool CollisionContext::robotPairsFree() {
   const auto& bodies = world_.linkBodies;
+  const auto nb = static_cast<Eigen::Index>(bodies.size());
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
-    bodyShrink_[i] = shrink(world_.bodyArms[i]);
+    bodyShrink_[i] = shrink(static_cast<Eigen::Index>(i));
     bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i], true};
   }
-  for (const auto& [i, o] : world_.envPairs)
-    if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
-                  bodyMotion_[i]))
-      return false;
+  for (const CollisionWorld::EnvGroup& g : world_.envGroups) {
+    const int i = world_.envPairs[static_cast<std::size_t>(g.begin)].first;
+    if (g.end - g.begin > 1 && groupClear(linkWorldBounds_[i], g.bounds, bodyShrink_[i])) continue;
+    for (int k = g.begin; k < g.end; ++k) {
+      const int o = world_.envPairs[static_cast<std::size_t>(k)].second;
+      if (!pairFree(kLink, i, linkWorldBounds_[i], kObstacle, o, world_.obstacleWorldBounds[o], bodyShrink_[i],
+                    bodyMotion_[i]))
+        return false;
+    }
+  }
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
     const PairMotion motion{&world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]};
-    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j], shrink(world_.selfArms[p]), motion))
+    if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j],
+                  shrink(nb + static_cast<Eigen::Index>(p)), motion))
       return false;
   }
   return true;
@@ -775,21 +805,28 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     const double offset = (world_.scene().tool * object.pose).translation().norm();
     for (double r : world_.objectBodyReach) reach = std::max(reach, offset + r);
   }
-  const double toStatic = grasped ? shrink(world_.heldWorldBase) + reach * shrink(world_.heldWorldRot) : 0.0;
+  const auto nb = static_cast<Eigen::Index>(world_.linkBodies.size());
+  const Eigen::Index heldBase = nb + static_cast<Eigen::Index>(world_.selfPairs.size()), heldRot = heldBase + nb,
+                     heldWorld = heldRot + nb;
+  const double toStatic = grasped ? shrink(heldWorld) + reach * shrink(heldWorld + 1) : 0.0;
   const int ee = world_.scene().endEffector;
   const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach, true} : PairMotion{};
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     const int link = world_.linkBodies[i].owner;
-    bodyShrink_[i] = grasped ? shrink(world_.heldBase[i]) + reach * shrink(world_.heldRot[i]) : shrink(world_.bodyArms[i]);
+    const auto r = static_cast<Eigen::Index>(i);
+    bodyShrink_[i] = grasped ? shrink(heldBase + r) + reach * shrink(heldRot + r) : shrink(r);
     bodyMotion_[i] = grasped ? PairMotion{&world_.heldLocal[i], ee, reach, link, world_.bodyReach[i]}
                              : PairMotion{&world_.bodyLocal[i], 0, 0.0, link, world_.bodyReach[i]};
   }
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);
-    for (std::size_t o = 0; o < obstacleObjects_.size(); ++o)
-      if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, static_cast<int>(o), world_.obstacleWorldBounds[o],
-                    toStatic, heldMotion))
-        return false;
+    for (const CollisionWorld::EnvGroup& g : world_.obstacleGroups) {
+      if (g.end - g.begin > 1 && groupClear(objectWorldBounds_[k], g.bounds, toStatic)) continue;
+      for (int o = g.begin; o < g.end; ++o)
+        if (!pairFree(kObject, kk, objectWorldBounds_[k], kObstacle, o, world_.obstacleWorldBounds[o], toStatic,
+                      heldMotion))
+          return false;
+    }
     for (std::size_t i = 0; i < linkObjects_.size(); ++i) {
       if (grasped && world_.gripperBody[i]) continue;  // the fingers hold the object
       if (!pairFree(kObject, kk, objectWorldBounds_[k], kLink, static_cast<int>(i), linkWorldBounds_[i], bodyShrink_[i],
@@ -842,6 +879,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   updateRobot(q);
   steps_ = std::max(0.0, cap);
   absStep_ = step.cwiseAbs();
+  shrinks_.noalias() = world_.armRows * absStep_;
   step_ = &step;
   accelerations_ = false;
   local_ = steps_ > 0.0 && world_.localModel;

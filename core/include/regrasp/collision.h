@@ -58,6 +58,14 @@ public:
   std::vector<Eigen::AlignedBox3d> obstacleWorldBounds;
   std::vector<std::pair<int, int>> selfPairs;  // linkBodies index pairs, cheapest first
   std::vector<std::pair<int, int>> envPairs;   // (linkBody, obstacleBody) pairs that can change
+  /// envPairs[begin, end): one link body against the bodies of one obstacle, within `bounds` (the
+  /// world box of those bodies). A link box clear of it is clear of each of them by as much.
+  struct EnvGroup {
+    int begin, end;
+    Eigen::AlignedBox3d bounds;
+  };
+  std::vector<EnvGroup> envGroups;
+  std::vector<EnvGroup> obstacleGroups;        // obstacleBodies[begin, end) of one obstacle
   std::vector<std::string> warnings;           // e.g. a fixed base link touching the floor
   std::vector<bool> gripperBody;               // per linkBody: may touch the object when grasped
   std::vector<bool> linkHasBodies;             // per link
@@ -69,6 +77,9 @@ public:
   std::vector<VectorX> selfArms;                   // per selfPairs entry
   std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
   VectorX heldWorldBase, heldWorldRot;             // the held object against the obstacles
+  /// The arms above as rows (bodyArms, selfArms, heldBase, heldRot, heldWorldBase, heldWorldRot):
+  /// a check's every pair shrink is one matrix-vector product.
+  Eigen::MatrixXd armRows;
   std::vector<double> objectBodyReach;             // per objectBody: farthest point from the object frame
   // The local model of a certificate (CollisionContext::certifiedValid): when one body of a pair
   // is fixed to the pair's common ancestor, the other's points move in its frame by at most
@@ -196,7 +207,11 @@ private:
   /// How the moving side's points accelerate in the other side's frame at the checked state,
   /// per step squared (the links' accelerations are computed once per check, when first asked).
   RelativeAcceleration relativeAcceleration(const LocalRate& rate);
-  double shrink(const VectorX& arms) const { return steps_ > 0.0 ? arms.dot(absStep_) : 0.0; }
+  /// How much pair gaps can shrink per step (CollisionWorld::armRows . |dq|), by row; 0 when not certifying.
+  double shrink(Eigen::Index row) const { return steps_ > 0.0 ? shrinks_[row] : 0.0; }
+  /// A group of pairs whose boxes are all at least as far apart as `box` and `bounds`: each pair
+  /// would end on its box test (pairFree) for a shrink of `shrink`.
+  bool groupClear(const Eigen::AlignedBox3d& box, const Eigen::AlignedBox3d& bounds, double shrink) const;
   const CollisionWorld& world_;
   KinematicsData kin_;
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> linkObjects_, obstacleObjects_,
@@ -205,6 +220,7 @@ private:
   std::string lastCollision_;
   double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
   VectorX absStep_;                 // |dq| of one step while certifying
+  VectorX shrinks_;                 // armRows . absStep_ while certifying
   bool local_ = false;              // the local model applies to this check
   std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
   std::vector<Vec3> jointTurns_;                // per joint: the rotation it adds in one step
