@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -160,9 +159,8 @@ TEST(Kinematics, LinkAccelerationsAreSecondDerivativesAlongTheLine) {
       EXPECT_NEAR(axis.dot(acc.at(r) - acc.at(Vec3::Zero())), r.dot(acc.gradient(axis)), 1e-9 * (1.0 + fd.norm()));
       // Over a ball about o, the largest along the axis is reached where r follows the gradient.
       const Vec3 g = acc.gradient(axis);
-      if (g.norm() > 1e-12) {
+      if (g.norm() > 1e-12)
         EXPECT_NEAR(axis.dot(acc.at(0.7 * g.normalized())), acc.largestAlong(axis, 0.7), 1e-9 * (1.0 + fd.norm()));
-      }
     }
     EXPECT_GT(largest, 0.1);  // not vacuous: the links do accelerate
   }
@@ -188,48 +186,6 @@ TEST(Kinematics, PlanarBaseJacobianMatchesFiniteDifferences) {
       const Eigen::Matrix<double, 6, 1> col = J.col(v);
       EXPECT_LT((fd - col).norm(), 1e-6) << "variable " << v;
     }
-  }
-}
-
-TEST(Kinematics, DifferentialIkMovesTheToolByTheTwistToFirstOrder) {
-  // Halving the twist quarters the pose error left (a first-order step), and the error of a
-  // 1 mm step is under 20 micrometres; variables off the chain to the tool stay put.
-  std::mt19937_64 rng(31);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (const RobotModel& m : armAndMobileArm()) {
-    KinematicsData d(m);
-    const int tool = m.linkIndex("tcp");
-    const Pose tip(Eigen::Translation3d(0.0, 0.0, 0.02));
-    const std::vector<int> chain = m.chainVariables(tool);
-    int tested = 0;
-    for (int i = 0; i < 200; ++i) {
-      const VectorX q = randomConfig(m, rng);
-      forwardKinematics(m, Pose::Identity(), q, d);
-      const Pose from = d.linkPoses[tool] * tip;
-      const auto J = linkJacobian(m, d, tool, tip);
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-      if (svd.singularValues().minCoeff() < 0.05) continue;  // near-singular: damping biases the step
-      Eigen::Matrix<double, 6, 1> twist;
-      for (int k = 0; k < 6; ++k) twist[k] = n(rng);
-      twist *= 1e-3 / twist.norm();
-      double errors[2];
-      for (int half = 0; half < 2; ++half) {
-        const Eigen::Matrix<double, 6, 1> t = half ? Eigen::Matrix<double, 6, 1>(0.5 * twist) : twist;
-        const VectorX dq = differentialIk(m, d, tool, tip, t, 0.0);
-        for (int v = 0; v < m.dof(); ++v)
-          if (std::find(chain.begin(), chain.end(), v) == chain.end()) {
-            EXPECT_EQ(dq[v], 0.0);
-          }
-        KinematicsData moved(m);
-        forwardKinematics(m, Pose::Identity(), q + dq, moved);
-        errors[half] = (poseError(from, moved.linkPoses[tool] * tip) - t).norm();
-      }
-      forwardKinematics(m, Pose::Identity(), q, d);
-      EXPECT_LT(errors[0], 2e-5);
-      EXPECT_LT(errors[1], 0.35 * errors[0] + 1e-12);
-      ++tested;
-    }
-    EXPECT_GT(tested, 100);
   }
 }
 

@@ -38,13 +38,6 @@ constexpr double kPricePlaced = 0.35;
 constexpr double kPriceHeld = 0.45;
 constexpr double kBlockedFactor = 3.0;
 constexpr double kRepairChecks = 300.0;
-// Escape configurations (ConnectionPlanner::Impl::escape): a Gauss-Newton step of at most
-// kEscapeTrust rad ends within about 5 mm of its target when it is under kEscapeExact rad (the
-// error grows as the step squared: 8 mm at 0.28 rad, 36 mm at 0.72, on the Cage), so further
-// steps are taken only after a longer one.
-constexpr int kEscapeSteps = 4;
-constexpr double kEscapeTrust = 0.5;
-constexpr double kEscapeExact = 0.25;
 
 enum class NodeLabel : signed char { Unknown, Valid, Invalid };
 enum class EdgeLabel : signed char { Unknown, Free, Blocked, Unrepairable };
@@ -160,32 +153,28 @@ struct ConnectionPlanner::Impl {
     objectBox = cullByBoxes ? objectAabb(world, query->object.pose) : Eigen::AlignedBox3d();
   }
 
-  /// The configuration about `escapeDistance` away from q that leaves the object: the tool backed
+  /// The configuration `escapeDistance` away from q that leaves the object: the tool backed
   /// out along its own -z (approach) axis when the object rests (the query ends are grasps of
-  /// it), lifted along world +z when it is held (it rests on a support at the ends). Gauss-Newton
-  /// steps from q (so it stays on q's branch), unverified: any configuration about that far away
-  /// serves, as the route through it is checked, and the straight motion to it leaves q exactly
-  /// along that direction. IK converged to 2 mm cost about three collision checks a query more
-  /// (Cage bench-connect). nullopt when it leaves the joint limits.
+  /// it), lifted along world +z when it is held (it rests on a support at the ends). IK is
+  /// continued from q, so it stays on q's branch; nullopt when it does not converge.
   std::optional<VectorX> escape(const VectorX& q) {
     const ObjectState& object = query->object;
     if (query->escapeDistance <= 0.0 || object.kind == ObjectState::Kind::Absent) return std::nullopt;
     const Scene& s = world.scene();
     forwardKinematics(s.robot, s.robotBase, q, kin);
     const Pose tool = kin.linkPoses[s.endEffector] * s.tool;
-    const Pose target = object.kind == ObjectState::Kind::Placed
-                            ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
-                            : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    IkRequest request;
+    request.link = s.endEffector;
+    request.tip = s.tool;
+    request.target = object.kind == ObjectState::Kind::Placed
+                         ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
+                         : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    // Any configuration about escapeDistance away serves (the route through it is checked), so
+    // IK stops within 2 mm: one or two iterations from q.
+    request.maxIterations = 50;
+    request.tolerance = 2e-3;
     VectorX out = q;
-    for (int it = 0; it < kEscapeSteps; ++it) {
-      if (it > 0) forwardKinematics(s.robot, s.robotBase, out, kin);
-      VectorX dq = differentialIk(s.robot, kin, s.endEffector, s.tool, poseError(kin.linkPoses[s.endEffector] * s.tool, target));
-      const double norm = dq.norm();
-      if (norm > kEscapeTrust) dq *= kEscapeTrust / norm;  // large steps jump between IK branches
-      out += dq;
-      if (norm <= kEscapeExact) break;
-    }
-    if (!s.robot.withinBounds(out)) return std::nullopt;
+    if (!solveIkLocal(s.robot, s.robotBase, request, out, kin) || !s.robot.withinBounds(out)) return std::nullopt;
     return out;
   }
 

@@ -276,19 +276,6 @@ std::vector<int> solvedVariables(const RobotModel& model, const IkRequest& r) {
 
 }  // namespace
 
-VectorX differentialIk(const RobotModel& model, const KinematicsData& data, int link, const Pose& tip,
-                       const Eigen::Matrix<double, 6, 1>& twist, double damping) {
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> J = linkJacobian(model, data, link, tip);
-  VectorX dq = VectorX::Zero(model.dof());
-  const std::vector<int> vars = model.chainVariables(link);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> Js(6, static_cast<Eigen::Index>(vars.size()));
-  for (std::size_t k = 0; k < vars.size(); ++k) Js.col(static_cast<Eigen::Index>(k)) = J.col(vars[k]);
-  const Eigen::Matrix<double, 6, 6> A = Js * Js.transpose() + damping * damping * Eigen::Matrix<double, 6, 6>::Identity();
-  const VectorX step = Js.transpose() * A.ldlt().solve(twist);
-  for (std::size_t k = 0; k < vars.size(); ++k) dq[vars[k]] = step[static_cast<Eigen::Index>(k)];
-  return dq;
-}
-
 bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& request, VectorX& q, KinematicsData& data,
                   double* residual) {
   const std::vector<int> vars = solvedVariables(model, request);

@@ -25,12 +25,6 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
                                                       const KinematicsData& data, int link,
                                                       const Pose& tip = Pose::Identity());
 
-/// The joint step that moves the point `tip` of `link` by `twist` (linear then angular, world
-/// frame) to first order: damped least squares over the chain to `link`, other variables 0.
-/// Requires forwardKinematics on the same q first.
-VectorX differentialIk(const RobotModel& model, const KinematicsData& data, int link, const Pose& tip,
-                       const Eigen::Matrix<double, 6, 1>& twist, double damping = 1e-3);
-
 /// Velocity of every link for the joint-space velocity dq (world frame): `angular[l]` and the
 /// velocity `linear[l]` of the link frame's origin. Requires forwardKinematics first; the same
 /// columns as linkJacobian, summed down the tree in one pass. `turns` (when given) receives per
