@@ -159,8 +159,9 @@ TEST(Kinematics, LinkAccelerationsAreSecondDerivativesAlongTheLine) {
       EXPECT_NEAR(axis.dot(acc.at(r) - acc.at(Vec3::Zero())), r.dot(acc.gradient(axis)), 1e-9 * (1.0 + fd.norm()));
       // Over a ball about o, the largest along the axis is reached where r follows the gradient.
       const Vec3 g = acc.gradient(axis);
-      if (g.norm() > 1e-12)
+      if (g.norm() > 1e-12) {
         EXPECT_NEAR(axis.dot(acc.at(0.7 * g.normalized())), acc.largestAlong(axis, 0.7), 1e-9 * (1.0 + fd.norm()));
+      }
     }
     EXPECT_GT(largest, 0.1);  // not vacuous: the links do accelerate
   }
