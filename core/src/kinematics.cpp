@@ -286,6 +286,7 @@ bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& re
   double lambda = 1e-3;
   Eigen::Matrix<double, 6, Eigen::Dynamic> Js(6, n);
   VectorX trial = q;
+  bool atQ = true;  // data holds q's kinematics (not a rejected trial's)
   for (int it = 0; it < request.maxIterations && err > request.tolerance; ++it) {
     const auto J = linkJacobian(model, data, request.link, request.tip);
     for (int k = 0; k < n; ++k) Js.col(k) = J.col(vars[k]);
@@ -301,7 +302,8 @@ bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& re
       model.enforceBounds(trial);
       forwardKinematics(model, base, trial, data);
       const auto et = poseError(data.linkPoses[request.link] * request.tip, request.target);
-      if (et.norm() < err) {
+      atQ = et.norm() < err;
+      if (atQ) {
         q = trial;
         e = et;
         err = et.norm();
@@ -313,7 +315,7 @@ bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& re
     }
     if (!improved) break;
   }
-  forwardKinematics(model, base, q, data);
+  if (!atQ) forwardKinematics(model, base, q, data);
   if (residual) *residual = err;
   return err <= request.tolerance;
 }
