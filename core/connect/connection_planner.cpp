@@ -248,7 +248,10 @@ struct ConnectionPlanner::Impl {
       double bound = 0.0;  // MotionMetric::displacementBound without allocating
       for (int i = 0; i < a.size(); ++i) {
         double d = std::abs(b[i] - a[i]);
-        if (continuous[i]) d = std::min(std::fmod(d, 2.0 * kPi), 2.0 * kPi - std::fmod(d, 2.0 * kPi));
+        if (continuous[i]) {
+          if (d >= 2.0 * kPi) d = std::fmod(d, 2.0 * kPi);
+          d = std::min(d, 2.0 * kPi - d);
+        }
         bound += d * arms[i];
       }
       h = kTraversal * bound / settings.stepSize;

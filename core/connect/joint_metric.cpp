@@ -26,7 +26,7 @@ double JointMetric::distance(const VectorX& a, const VectorX& b) const {
   for (int i = 0; i < n; ++i) {
     double d = std::abs(b[i] - a[i]);
     if (continuous_[i]) {
-      d = std::fmod(d, 2.0 * kPi);
+      if (d >= 2.0 * kPi) d = std::fmod(d, 2.0 * kPi);  // rare, and fmod costs as much as the rest
       if (d > kPi) d = 2.0 * kPi - d;
     }
     d *= weights_[i];

@@ -534,7 +534,7 @@ void CollisionContext::updateRobot(const VectorX& q) {
   forwardKinematics(s.robot, s.robotBase, q, kin_);
   for (std::size_t i = 0; i < world_.linkBodies.size(); ++i) {
     const auto& b = world_.linkBodies[i];
-    const Pose t = kin_.linkPoses[b.owner] * b.origin;
+    const Pose t = compose(kin_.linkPoses[b.owner], b.origin);
     linkObjects_[i]->setTransform(t);
     linkWorldBounds_[i] = worldBox(t, b.bounds);
   }

@@ -70,7 +70,7 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
                              ? 0.0
                              : jointValue(model, q, static_cast<int>(ji));
     data.jointValues[static_cast<Eigen::Index>(ji)] = value;
-    const Pose& frame = data.jointFrames[ji] = data.linkPoses[j.parentLink] * j.origin;
+    const Pose& frame = data.jointFrames[ji] = compose(data.linkPoses[j.parentLink], j.origin);
     Pose& child = data.linkPoses[j.childLink];
     // FK runs for every collision check: the common joints skip the general pose product.
     switch (j.type) {

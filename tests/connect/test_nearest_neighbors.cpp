@@ -33,6 +33,10 @@ TEST(JointMetric, WrapsContinuousJointsOnly) {
   a << 3.0, 0.0, 0.0;
   b << -3.0, 0.0, 0.0;  // 0.283 rad apart across +-pi, not 6
   EXPECT_NEAR(metric.distance(a, b), 2.0 * (2 * kPi - 6.0), 1e-12);
+  b << 3.0 + 4 * kPi + 0.5, 0.0, 0.0;  // two turns and a half radian: 0.5 apart
+  EXPECT_NEAR(metric.distance(a, b), 2.0 * 0.5, 1e-12);
+  b << 3.0 - 2 * kPi - 2.5, 0.0, 0.0;  // a turn and 2.5 rad the other way
+  EXPECT_NEAR(metric.distance(a, b), 2.0 * 2.5, 1e-12);
   a << 0.0, 1.5, 0.1;
   b << 0.0, -1.5, 0.4;  // revolute: no wrap
   EXPECT_NEAR(metric.distance(a, b), std::hypot(3.0, 0.9), 1e-12);

@@ -12,6 +12,21 @@ using VectorX = Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
 
+/// a * b with the rotation product skipped when b turns nothing (most URDF joint and geometry
+/// origins): the same pose, for a third of the arithmetic. Forward kinematics runs it per joint
+/// and per body for every collision check.
+inline Pose compose(const Pose& a, const Pose& b) {
+  const Mat3& rb = b.linear();
+  if (rb(0, 0) != 1.0 || rb(1, 1) != 1.0 || rb(2, 2) != 1.0 || rb(0, 1) != 0.0 || rb(0, 2) != 0.0 || rb(1, 0) != 0.0 ||
+      rb(1, 2) != 0.0 || rb(2, 0) != 0.0 || rb(2, 1) != 0.0)
+    return a * b;
+  Pose r;
+  r.linear() = a.linear();
+  r.translation() = a.linear() * b.translation() + a.translation();
+  r.makeAffine();
+  return r;
+}
+
 /// Pose from a translation and roll-pitch-yaw angles (URDF convention: R = Rz(y) Ry(p) Rx(r)).
 Pose poseFromXyzRpy(const Vec3& xyz, const Vec3& rpy);
 /// Roll-pitch-yaw angles of a rotation (URDF convention).
