@@ -657,17 +657,23 @@ void CollisionContext::separatingAxes(Pending& p) {
   }
 }
 
+inline bool CollisionContext::boxesApart(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double need,
+                                         bool& overlap, double& gap2) {
+  overlap = a.intersects(b);
+  gap2 = 0.0;
+  if (overlap) return false;
+  if (need <= 0.0) return true;
+  gap2 = boxGapSquared(a, b);
+  return gap2 >= need * need;
+}
+
 inline bool CollisionContext::pairFree(int kindA, int a, const Eigen::AlignedBox3d& boxA, int kindB, int b,
                                        const Eigen::AlignedBox3d& boxB, double shrink, const PairMotion& motion) {
   // Most pairs end here, on their world boxes: a gap this large cannot lower the certificate.
   const double need = shrink * steps_;
-  const bool overlap = boxA.intersects(boxB);
-  double gap2 = 0.0;
-  if (!overlap) {
-    if (need <= 0.0) return true;
-    gap2 = boxGapSquared(boxA, boxB);
-    if (gap2 >= need * need) return true;
-  }
+  bool overlap;
+  double gap2;
+  if (boxesApart(boxA, boxB, need, overlap, gap2)) return true;
   return closePairFree(kindA, a, kindB, b, overlap, gap2, need, shrink, motion);
 }
 
@@ -755,9 +761,9 @@ RelativeAcceleration CollisionContext::relativeAcceleration(const LocalRate& rat
 
 bool CollisionContext::groupClear(const Eigen::AlignedBox3d& box, const Eigen::AlignedBox3d& bounds,
                                   double shrink) const {
-  if (box.intersects(bounds)) return false;
-  const double need = shrink * steps_;
-  return need <= 0.0 || boxGapSquared(box, bounds) >= need * need;
+  bool overlap;
+  double gap2;
+  return boxesApart(box, bounds, shrink * steps_, overlap, gap2);
 }
 
 bool CollisionContext::robotPairsFree() {

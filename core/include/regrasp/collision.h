@@ -209,8 +209,12 @@ private:
   RelativeAcceleration relativeAcceleration(const LocalRate& rate);
   /// How much pair gaps can shrink per step (CollisionWorld::armRows . |dq|), by row; 0 when not certifying.
   double shrink(Eigen::Index row) const { return steps_ > 0.0 ? shrinks_[row] : 0.0; }
+  /// Boxes apart and, while certifying, at least `need` apart (then the pair cannot lower the
+  /// certificate); `overlap` and the squared gap (0 when they overlap) for the closer tests.
+  static bool boxesApart(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double need, bool& overlap,
+                         double& gap2);
   /// A group of pairs whose boxes are all at least as far apart as `box` and `bounds`: each pair
-  /// would end on its box test (pairFree) for a shrink of `shrink`.
+  /// would end on its box test (boxesApart) for a shrink of `shrink`.
   bool groupClear(const Eigen::AlignedBox3d& box, const Eigen::AlignedBox3d& bounds, double shrink) const;
   const CollisionWorld& world_;
   KinematicsData kin_;

@@ -16,10 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 /// origins): the same pose, for a third of the arithmetic. Forward kinematics runs it per joint
 /// and per body for every collision check.
 inline Pose compose(const Pose& a, const Pose& b) {
-  const Mat3& rb = b.linear();
-  if (rb(0, 0) != 1.0 || rb(1, 1) != 1.0 || rb(2, 2) != 1.0 || rb(0, 1) != 0.0 || rb(0, 2) != 0.0 || rb(1, 0) != 0.0 ||
-      rb(1, 2) != 0.0 || rb(2, 0) != 0.0 || rb(2, 1) != 0.0)
-    return a * b;
+  if (b.linear() != Mat3::Identity()) return a * b;
   Pose r;
   r.linear() = a.linear();
   r.translation() = a.linear() * b.translation() + a.translation();
