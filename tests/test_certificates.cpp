@@ -74,6 +74,26 @@ protected:
 
 }  // namespace
 
+TEST_P(Certificates, ArmRowsAreTheArmsTheTestsBelowBound) {
+  // Checks take every shrink from CollisionWorld::armRows; the bounds below are proven for the
+  // per-pair vectors, so each row must be its vector.
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  auto same = [&](Eigen::Index row, const VectorX& arms, const std::string& what) {
+    EXPECT_EQ(world.armRows.row(row).transpose(), arms) << what;
+  };
+  for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
+    same(static_cast<Eigen::Index>(i), world.bodyArms[i], "body " + std::to_string(i));
+    same(world.heldBaseRow(i), world.heldBase[i], "held base " + std::to_string(i));
+    same(world.heldRotRow(i), world.heldRot[i], "held rot " + std::to_string(i));
+  }
+  for (std::size_t p = 0; p < world.selfPairs.size(); ++p) same(world.selfArmRow(p), world.selfArms[p], "self pair");
+  same(world.heldWorldBaseRow(), world.heldWorldBase, "held object, world base");
+  same(world.heldWorldRotRow(), world.heldWorldRot, "held object, world rot");
+  EXPECT_EQ(world.armRows.rows(), world.heldWorldRotRow() + 1);
+}
+
 TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
   auto scene = bundled(GetParam());
   if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";

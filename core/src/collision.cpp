@@ -15,6 +15,7 @@ extern "C" {
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -460,6 +461,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
     for (const VectorX& a : *arms) armRows.row(row++) = a.transpose();
   armRows.row(row++) = heldWorldBase.transpose();
   armRows.row(row++) = heldWorldRot.transpose();
+  assert(row == heldWorldRotRow() + 1);
 
   // Links that no variable moves keep one pose: check them against the obstacles once, here.
   // A fixed base resting on the floor is common; such a contact is reported, not fatal.
@@ -768,7 +770,6 @@ bool CollisionContext::groupClear(const Eigen::AlignedBox3d& box, const Eigen::A
 
 bool CollisionContext::robotPairsFree() {
   const auto& bodies = world_.linkBodies;
-  const auto nb = static_cast<Eigen::Index>(bodies.size());
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     bodyShrink_[i] = shrink(static_cast<Eigen::Index>(i));
     bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i], true};
@@ -783,11 +784,12 @@ bool CollisionContext::robotPairsFree() {
         return false;
     }
   }
+  const Eigen::Index selfRow = world_.selfArmRow(0);  // + pair
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
     const PairMotion motion{&world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]};
     if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j],
-                  shrink(nb + static_cast<Eigen::Index>(p)), motion))
+                  shrink(selfRow + static_cast<Eigen::Index>(p)), motion))
       return false;
   }
   return true;
@@ -811,10 +813,9 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
     const double offset = (world_.scene().tool * object.pose).translation().norm();
     for (double r : world_.objectBodyReach) reach = std::max(reach, offset + r);
   }
-  const auto nb = static_cast<Eigen::Index>(world_.linkBodies.size());
-  const Eigen::Index heldBase = nb + static_cast<Eigen::Index>(world_.selfPairs.size()), heldRot = heldBase + nb,
-                     heldWorld = heldRot + nb;
-  const double toStatic = grasped ? shrink(heldWorld) + reach * shrink(heldWorld + 1) : 0.0;
+  const double toStatic =
+      grasped ? shrink(world_.heldWorldBaseRow()) + reach * shrink(world_.heldWorldRotRow()) : 0.0;
+  const Eigen::Index heldBase = world_.heldBaseRow(0), heldRot = world_.heldRotRow(0);  // + body
   const int ee = world_.scene().endEffector;
   const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach, true} : PairMotion{};
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {

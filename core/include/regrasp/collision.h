@@ -77,9 +77,17 @@ public:
   std::vector<VectorX> selfArms;                   // per selfPairs entry
   std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
   VectorX heldWorldBase, heldWorldRot;             // the held object against the obstacles
-  /// The arms above as rows (bodyArms, selfArms, heldBase, heldRot, heldWorldBase, heldWorldRot):
-  /// a check's every pair shrink is one matrix-vector product.
+  /// The arms above as rows, in this order: bodyArms, selfArms (the robot's rows, robotArmRows()
+  /// of them), then heldBase, heldRot, heldWorldBase, heldWorldRot. A check's pair shrinks are
+  /// one matrix-vector product with it (the held rows too when nothing is held: splitting the
+  /// product costs more than they do).
   Eigen::MatrixXd armRows;
+  Eigen::Index robotArmRows() const { return static_cast<Eigen::Index>(linkBodies.size() + selfPairs.size()); }
+  Eigen::Index selfArmRow(std::size_t pair) const { return static_cast<Eigen::Index>(linkBodies.size() + pair); }
+  Eigen::Index heldBaseRow(std::size_t body) const { return robotArmRows() + static_cast<Eigen::Index>(body); }
+  Eigen::Index heldRotRow(std::size_t body) const { return heldBaseRow(linkBodies.size() + body); }
+  Eigen::Index heldWorldBaseRow() const { return heldRotRow(linkBodies.size()); }
+  Eigen::Index heldWorldRotRow() const { return heldWorldBaseRow() + 1; }
   std::vector<double> objectBodyReach;             // per objectBody: farthest point from the object frame
   // The local model of a certificate (CollisionContext::certifiedValid): when one body of a pair
   // is fixed to the pair's common ancestor, the other's points move in its frame by at most
