@@ -1,11 +1,13 @@
 // Certificates of free states (CollisionContext::certifiedValid): the lever arms bound how far
 // points move, states within a certificate are free, and segment checks that skip the states
 // certificates prove free reach the verdict of checking every state.
+#include <fcl/geometry/collision_geometry.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "regrasp/collision.h"
 #include "regrasp/kinematics.h"
@@ -52,6 +54,15 @@ std::vector<Vec3> corners(const Pose& t, const Eigen::AlignedBox3d& b) {
   return out;
 }
 
+// The corners of link body i's box placed as at `ka`, carried from there by link `frame` to its
+// pose in `k`: how the certificates take a body to move (CollisionWorld::BodyFrame).
+std::vector<Vec3> carriedCorners(const CollisionWorld& world, const KinematicsData& ka, const KinematicsData& k,
+                                 int frame, int i) {
+  const auto& body = world.linkBodies[static_cast<std::size_t>(i)];
+  const Pose carry = k.linkPoses[frame] * ka.linkPoses[frame].inverse();
+  return corners(carry * ka.linkPoses[body.owner] * body.origin, body.bounds);
+}
+
 class Certificates : public ::testing::TestWithParam<const char*> {};
 // A scene of primitives with two contexts: `ctx` certifies, `plain` checks state by state.
 class CertifiedMotions : public ::testing::TestWithParam<const char*> {
@@ -94,6 +105,67 @@ TEST_P(Certificates, ArmRowsAreTheArmsTheTestsBelowBound) {
   EXPECT_EQ(world.armRows.rows(), world.heldWorldRotRow() + 1);
 }
 
+TEST_P(Certificates, BodiesOfRevolutionFillTheSameSpaceCarriedByTheLinkAbove) {
+  // A body that moves with a frame other than its link's (CollisionWorld::BodyFrame) is a
+  // cylinder or a sphere on the axis of every joint between: placed by its own link, it is the
+  // same body as carried by the frame, turned about its own axis at most.
+  auto scene = bundled(GetParam());
+  if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
+  const CollisionWorld world(scene);
+  const RobotModel& m = scene->robot;
+  std::vector<std::pair<int, CollisionWorld::BodyFrame>> moved;  // (body, frame above its link)
+  for (std::size_t i = 0; i < world.linkBodies.size(); ++i)
+    for (const auto* f : {&world.envFrame[i], &world.heldFrame[i]})
+      if (f->link != world.linkBodies[i].owner) moved.emplace_back(static_cast<int>(i), *f);
+  for (std::size_t p = 0; p < world.selfPairs.size(); ++p) {
+    const auto [i, j] = world.selfPairs[p];
+    const auto& [fi, fj] = world.selfFrames[p];
+    if (fi.link != world.linkBodies[i].owner) moved.emplace_back(i, fi);
+    if (fj.link != world.linkBodies[j].owner) moved.emplace_back(j, fj);
+  }
+  KinematicsData ka(m), kb(m);
+  std::mt19937_64 rng(9);
+  for (int trial = 0; trial < 50; ++trial) {
+    const VectorX a = uniform(m, rng), b = uniform(m, rng);
+    forwardKinematics(m, scene->robotBase, a, ka);
+    forwardKinematics(m, scene->robotBase, b, kb);
+    for (const auto& [i, frame] : moved) {
+      const auto& body = world.linkBodies[static_cast<std::size_t>(i)];
+      const auto type = body.geometry->getNodeType();
+      ASSERT_TRUE(type == fcl::GEOM_CYLINDER || type == fcl::GEOM_SPHERE) << "body " << i;
+      const Pose own = kb.linkPoses[body.owner] * body.origin;
+      const Pose carried = kb.linkPoses[frame.link] * ka.linkPoses[frame.link].inverse() * ka.linkPoses[body.owner] * body.origin;
+      const Pose turn = carried.inverse() * own;
+      EXPECT_LT(turn.translation().norm(), 1e-9) << "body " << i << ", trial " << trial;
+      if (type == fcl::GEOM_CYLINDER) {
+        EXPECT_LT((turn.linear() * Vec3::UnitZ() - Vec3::UnitZ()).norm(), 1e-9) << "body " << i << ", trial " << trial;
+      }
+      for (const Vec3& c : corners(carried, body.bounds))  // the box, however turned, within the reach
+        EXPECT_LE((c - kb.linkPoses[frame.link].translation()).norm(), frame.reach + 1e-9) << "body " << i;
+    }
+  }
+  if (std::string(GetParam()) == "kr5") return;  // convex pieces of meshes: no body of revolution
+  // The UR-like arm of the other scenes: its wrists' cylinders are on their joints' axes.
+  auto linkOf = [&](const char* name) {
+    for (std::size_t l = 0; l < m.links().size(); ++l)
+      if (m.links()[l].name == name) return static_cast<int>(l);
+    return -1;
+  };
+  for (const char* wrist : {"wrist_1_link", "wrist_2_link", "wrist_3_link"}) {
+    bool found = false;
+    for (std::size_t i = 0; i < world.linkBodies.size(); ++i)
+      if (world.linkBodies[i].owner == linkOf(wrist)) {
+        found = true;
+        EXPECT_NE(world.envFrame[i].link, linkOf(wrist)) << wrist;
+      }
+    EXPECT_TRUE(found) << wrist;
+  }
+  for (std::size_t i = 0; i < world.linkBodies.size(); ++i)
+    if (world.linkBodies[i].owner == linkOf("forearm_link") || world.linkBodies[i].owner == linkOf("gripper_palm")) {
+      EXPECT_EQ(world.envFrame[i].link, world.linkBodies[i].owner) << "body " << i << " is no body of revolution";
+    }
+}
+
 TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
   auto scene = bundled(GetParam());
   if (!scene) GTEST_SKIP() << "dart-doc's KR5 URDF not installed (apt-get install dart-doc); skipping";
@@ -111,21 +183,23 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
     forwardKinematics(m, scene->robotBase, a, ka);
     forwardKinematics(m, scene->robotBase, b, kb);
     const VectorX step = dq.cwiseAbs();
-    auto bodyCorners = [&](const KinematicsData& k, int i) {
-      const auto& body = world.linkBodies[i];
-      return corners(k.linkPoses[body.owner] * body.origin, body.bounds);
+    auto bodyCorners = [&](const KinematicsData& k, int i, const CollisionWorld::BodyFrame& frame) {
+      return carriedCorners(world, ka, k, frame.link, i);
     };
     auto check = [&](double change, double bound, const std::string& what) {
       EXPECT_LE(change, bound + 1e-9) << what << ", trial " << trial;
       if (bound > 1e-6) tightest = std::max(tightest, change / bound);
     };
     for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
-      const auto pa = bodyCorners(ka, static_cast<int>(i)), pb = bodyCorners(kb, static_cast<int>(i));
+      const auto& f = world.envFrame[i];
+      const auto pa = bodyCorners(ka, static_cast<int>(i), f), pb = bodyCorners(kb, static_cast<int>(i), f);
       for (int c = 0; c < 8; ++c) check((pb[c] - pa[c]).norm(), world.bodyArms[i].dot(step), "body " + std::to_string(i));
     }
     for (std::size_t p = 0; p < world.selfPairs.size(); ++p) {
       const auto [i, j] = world.selfPairs[p];
-      const auto ia = bodyCorners(ka, i), ib = bodyCorners(kb, i), ja = bodyCorners(ka, j), jb = bodyCorners(kb, j);
+      const auto& [fi, fj] = world.selfFrames[p];
+      const auto ia = bodyCorners(ka, i, fi), ib = bodyCorners(kb, i, fi), ja = bodyCorners(ka, j, fj),
+                 jb = bodyCorners(kb, j, fj);
       for (int c = 0; c < 8; ++c)
         for (int d = 0; d < 8; ++d)
           check(std::abs((ib[c] - jb[d]).norm() - (ia[c] - ja[d]).norm()), world.selfArms[p].dot(step),
@@ -143,7 +217,8 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
     for (std::size_t c = 0; c < oa.size(); ++c)
       check((ob[c] - oa[c]).norm(), world.heldWorldBase.dot(step) + reach * world.heldWorldRot.dot(step), "held object");
     for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
-      const auto la = bodyCorners(ka, static_cast<int>(i)), lb = bodyCorners(kb, static_cast<int>(i));
+      const auto& f = world.heldFrame[i];
+      const auto la = bodyCorners(ka, static_cast<int>(i), f), lb = bodyCorners(kb, static_cast<int>(i), f);
       const double bound = world.heldBase[i].dot(step) + reach * world.heldRot[i].dot(step);
       for (std::size_t c = 0; c < oa.size(); ++c)
         for (int d = 0; d < 8; ++d)
@@ -174,17 +249,21 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   const Pose held = scene->tool * heldPose(*scene, 0);
   double heldReach = 0.0;
   for (double r : world.objectBodyReach) heldReach = std::max(heldReach, held.translation().norm() + r);
-  // Corners of a side of a pair in the world: link body i, or the held object (-1), or none (-2).
-  auto sideCorners = [&](const KinematicsData& k, int body) {
+  // A side of a pair: link body `body` moving with `frame`, or the held object (-1), or none (-2).
+  struct Side {
+    int body;
+    CollisionWorld::BodyFrame frame;
+  };
+  const Side heldSide{-1, {ee, heldReach}}, worldSide{-2, {0, 0.0}};
+  // Its corners in the world, carried from `ka` to `k` as the certificates take them.
+  auto sideCorners = [&](const KinematicsData& k, const Side& side) {
     std::vector<Vec3> out;
-    if (body >= 0) return corners(k.linkPoses[world.linkBodies[body].owner] * world.linkBodies[body].origin, world.linkBodies[body].bounds);
-    if (body == -1)
+    if (side.body >= 0) return carriedCorners(world, ka, k, side.frame.link, side.body);
+    if (side.body == -1)
       for (const auto& b : world.objectBodies)
         for (const Vec3& p : corners(k.linkPoses[ee] * held * b.origin, b.bounds)) out.push_back(p);
     return out;
   };
-  auto sideLink = [&](int body) { return body >= 0 ? world.linkBodies[body].owner : body == -1 ? ee : 0; };
-  auto sideReach = [&](int body) { return body >= 0 ? world.bodyReach[body] : body == -1 ? heldReach : 0.0; };
   double tightest = 0.0, tightestAcross = 0.0;
   int tighter = 0, cases = 0, kinds[4] = {0, 0, 0, 0};  // where the model bounds below the lever arms
   int axes = 0, tighterAcross = 0;  // where the bound across n is below rho S t^2
@@ -204,14 +283,16 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
     for (int k = 0; k < 2; ++k) across.push_back(Vec3(n(rng), n(rng), n(rng)).normalized());
     for (double t : {1.0, 3.0, 10.0, 30.0}) {
       forwardKinematics(m, scene->robotBase, a + t * dq, kb);
-      auto check = [&](int kind, const CollisionWorld::LocalMotion& local, int first, int second, double S) {
+      auto check = [&](int kind, const CollisionWorld::LocalMotion& local, const Side& first, const Side& second,
+                       double S) {
         if (local.moving < 0) return;
         ++kinds[kind];
-        const int moving = local.moving == 0 ? first : second, anchor = local.moving == 0 ? second : first;
-        const int lm = sideLink(moving), la = sideLink(anchor);
+        const Side& moving = local.moving == 0 ? first : second;
+        const Side& anchor = local.moving == 0 ? second : first;
+        const int lm = moving.frame.link, la = anchor.frame.link;
+        const double reach = moving.frame.reach;
         const Vec3 d = ka.linkPoses[lm].translation() - ka.linkPoses[la].translation();
-        const double v = (linear[lm] - linear[la] - angular[la].cross(d)).norm() +
-                         (angular[lm] - angular[la]).norm() * sideReach(moving);
+        const double v = (linear[lm] - linear[la] - angular[la].cross(d)).norm() + (angular[lm] - angular[la]).norm() * reach;
         const double bound = v * t + local.rotations.dot(step) * S * t * t;
         ++cases;
         tighter += bound < S * t;
@@ -235,9 +316,9 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
             if (acrossBound > 1e-6) tightestAcross = std::max(tightestAcross, deviation / acrossBound);
             // Second order exact at the start: the rest is at most rho^2 S t^3 / 2.
             const Vec3 r = pa[c] - ka.linkPoses[lm].translation();
-            EXPECT_LE(r.norm(), sideReach(moving) + 1e-9);
+            EXPECT_LE(r.norm(), reach + 1e-9);
             for (const Vec3& n : {axis, Vec3(-axis)})  // what the certificates take for the side's points
-              EXPECT_LE(n.dot(acc.at(r)), acc.largestAlong(n, sideReach(moving)) + 1e-12);
+              EXPECT_LE(n.dot(acc.at(r)), acc.largestAlong(n, reach) + 1e-12);
             const double exactBound = 0.5 * rho * rho * S * t * t * t;
             const double third = std::abs(offCourse - 0.5 * t * t * axis.dot(acc.at(r)));
             EXPECT_LE(third, exactBound + 1e-9) << "kind " << kind << ", trial " << trial << ", t = " << t;
@@ -250,12 +331,15 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
       };
       for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
         const int b = static_cast<int>(i);
-        check(0, world.bodyLocal[i], -2, b, world.bodyArms[i].dot(step));
-        check(1, world.heldLocal[i], -1, b, world.heldBase[i].dot(step) + heldReach * world.heldRot[i].dot(step));
+        check(0, world.bodyLocal[i], worldSide, Side{b, world.envFrame[i]}, world.bodyArms[i].dot(step));
+        check(1, world.heldLocal[i], heldSide, Side{b, world.heldFrame[i]},
+              world.heldBase[i].dot(step) + heldReach * world.heldRot[i].dot(step));
       }
       for (std::size_t p = 0; p < world.selfPairs.size(); ++p)
-        check(2, world.selfLocal[p], world.selfPairs[p].first, world.selfPairs[p].second, world.selfArms[p].dot(step));
-      check(3, world.heldWorldLocal, -2, -1, world.heldWorldBase.dot(step) + heldReach * world.heldWorldRot.dot(step));
+        check(2, world.selfLocal[p], Side{world.selfPairs[p].first, world.selfFrames[p].first},
+              Side{world.selfPairs[p].second, world.selfFrames[p].second}, world.selfArms[p].dot(step));
+      check(3, world.heldWorldLocal, worldSide, heldSide,
+            world.heldWorldBase.dot(step) + heldReach * world.heldWorldRot.dot(step));
     }
   }
   for (int k = 0; k < 4; ++k) EXPECT_GT(kinds[k], 0) << "no pair of kind " << k << " has a local model";

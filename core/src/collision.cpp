@@ -345,6 +345,52 @@ void forEachSeparatingAxis(const Eigen::AlignedBox3d& a, const Pose& ta, const E
   }
 }
 
+// The frames a link body's space moves with, its own link's first: while the body is a solid of
+// revolution about the axis of the revolute joint turning the current link, the link above it
+// too. `reach` bounds how far the body's bounding box, turned any way about that axis, lies from
+// each frame's origin (the box turns with the joint; only the body inside it does not).
+std::vector<CollisionWorld::BodyFrame> bodyFrames(const RobotModel& m, const CollisionWorld::Body& b, double ownReach) {
+  std::vector<CollisionWorld::BodyFrame> frames{{b.owner, ownReach}};
+  const fcl::NODE_TYPE type = b.geometry->getNodeType();
+  if (type != fcl::GEOM_CYLINDER && type != fcl::GEOM_SPHERE) return frames;
+  const Vec3 half = 0.5 * b.bounds.sizes();
+  Pose inLink = b.origin;  // the geometry in the current frame (at joint angle 0: any angle would do)
+  Vec3 axis = Vec3::Zero();  // the common axis of the joints passed, in the geometry's frame
+  for (int link = b.owner; m.links()[link].parentJoint >= 0;) {
+    const Joint& j = m.joints()[m.links()[link].parentJoint];
+    if (j.type != JointType::Revolute && j.type != JointType::Continuous) break;
+    // The joint turns the link about j.axis through the link frame's origin.
+    const Vec3 n = j.axis.normalized();
+    const Vec3 centre = inLink.translation();
+    const Vec3 nInGeometry = inLink.linear().transpose() * n;
+    const double tolerance = 1e-9 * std::max(1.0, centre.norm());
+    if ((centre - n.dot(centre) * n).norm() > tolerance) break;  // the centre is off the axis
+    if (type == fcl::GEOM_CYLINDER && nInGeometry.cross(Vec3::UnitZ()).norm() > 1e-9) break;
+    if (axis.isZero()) axis = nInGeometry;
+    else if (nInGeometry.cross(axis).norm() > 1e-9) break;  // one axis, or the box's sweep grows
+    inLink = j.origin * inLink;
+    link = j.parentLink;
+    // The box turned about the axis through the geometry's origin: its corners stay within
+    // `along` of that origin along the axis and within `across` of the axis.
+    const Vec3 a = axis.normalized(), mid = b.bounds.center();
+    const double along = std::abs(mid.dot(a)) + half.dot(a.cwiseAbs());
+    const double across = mid.norm() + half.norm();
+    const Vec3 c = inLink.translation(), d = inLink.linear() * a;
+    const double cAlong = c.dot(d), cAcross = (c - cAlong * d).norm();
+    frames.push_back({link, std::hypot(std::abs(cAlong) + along, cAcross + across)});
+  }
+  return frames;
+}
+
+// The between-set of two frames: the moving joints above one and not the other.
+std::size_t jointsBetween(const RobotModel& m, int la, int lb) {
+  const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
+  std::size_t count = 0;
+  for (int ji : a) count += m.joints()[ji].type != JointType::Fixed && std::find(b.begin(), b.end(), ji) == b.end();
+  for (int ji : b) count += m.joints()[ji].type != JointType::Fixed && std::find(a.begin(), a.end(), ji) == a.end();
+  return count;
+}
+
 }  // namespace
 
 double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
@@ -428,28 +474,54 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
 
   std::vector<double>& reach = bodyReach;
   for (const Body& b : linkBodies) reach.push_back(farthestCorner(b.origin, b.bounds));
+  // Each pair moves with the frames of its bodies that have the fewest joints between them, then
+  // the smallest arms; against the world, the highest frame.
+  std::vector<std::vector<BodyFrame>> frames;
+  for (std::size_t i = 0; i < linkBodies.size(); ++i) frames.push_back(bodyFrames(m, linkBodies[i], reach[i]));
+  auto bestPair = [&](const std::vector<BodyFrame>& fa, const std::vector<BodyFrame>& fb) {
+    std::pair<BodyFrame, BodyFrame> best{fa.front(), fb.front()};
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const BodyFrame& x : fa)
+      for (const BodyFrame& y : fb) {
+        const std::size_t between = jointsBetween(m, x.link, y.link);
+        const double arms = relativeArms(m, x.link, x.reach, y.link, y.reach).sum();
+        if (between < fewest || (between == fewest && arms < smallest)) {
+          fewest = between;
+          smallest = arms;
+          best = {x, y};
+        }
+      }
+    return best;
+  };
+  const std::vector<BodyFrame> toolFrame{{s.endEffector, 0.0}};
+  for (std::size_t i = 0; i < linkBodies.size(); ++i) {
+    envFrame.push_back(frames[i].back());
+    heldFrame.push_back(bestPair(toolFrame, frames[i]).second);
+  }
+  for (const auto& [i, j] : selfPairs) selfFrames.push_back(bestPair(frames[i], frames[j]));
   // The local model: every link against the world (the root link never moves), each self pair
   // and each link against the held object (rigid with the tool's link) where one side moves.
   localModel = std::none_of(m.joints().begin(), m.joints().end(), [](const Joint& j) { return j.type == JointType::Floating; });
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
     LocalMotion world, held;
-    world.moving = oneSidedMotion(m, 0, linkBodies[i].owner, world.rotations, world.turning);
-    held.moving = oneSidedMotion(m, s.endEffector, linkBodies[i].owner, held.rotations, held.turning);
+    world.moving = oneSidedMotion(m, 0, envFrame[i].link, world.rotations, world.turning);
+    held.moving = oneSidedMotion(m, s.endEffector, heldFrame[i].link, held.rotations, held.turning);
     bodyLocal.push_back(world);
     heldLocal.push_back(held);
   }
   for (const Body& b : objectBodies) objectBodyReach.push_back(farthestCorner(b.origin, b.bounds));
   const int tool = s.endEffector;
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
-    const int link = linkBodies[i].owner;
-    bodyArms.push_back(relativeArms(m, link, reach[i], -1, 0.0));
-    heldBase.push_back(relativeArms(m, tool, 0.0, link, reach[i]));
-    heldRot.push_back(relativeArms(m, tool, 1.0, link, reach[i]) - heldBase.back());
+    bodyArms.push_back(relativeArms(m, envFrame[i].link, envFrame[i].reach, -1, 0.0));
+    const BodyFrame& h = heldFrame[i];
+    heldBase.push_back(relativeArms(m, tool, 0.0, h.link, h.reach));
+    heldRot.push_back(relativeArms(m, tool, 1.0, h.link, h.reach) - heldBase.back());
   }
-  for (const auto& [i, j] : selfPairs) {
-    selfArms.push_back(relativeArms(m, linkBodies[i].owner, reach[i], linkBodies[j].owner, reach[j]));
+  for (const auto& [a, b] : selfFrames) {
+    selfArms.push_back(relativeArms(m, a.link, a.reach, b.link, b.reach));
     LocalMotion local;
-    local.moving = oneSidedMotion(m, linkBodies[i].owner, linkBodies[j].owner, local.rotations, local.turning);
+    local.moving = oneSidedMotion(m, a.link, b.link, local.rotations, local.turning);
     selfLocal.push_back(local);
   }
   heldWorldLocal.moving = oneSidedMotion(m, 0, s.endEffector, heldWorldLocal.rotations, heldWorldLocal.turning);
@@ -769,10 +841,9 @@ bool CollisionContext::groupClear(const Eigen::AlignedBox3d& box, const Eigen::A
 }
 
 bool CollisionContext::robotPairsFree() {
-  const auto& bodies = world_.linkBodies;
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
     bodyShrink_[i] = shrink(static_cast<Eigen::Index>(i));
-    bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, bodies[i].owner, world_.bodyReach[i], true};
+    bodyMotion_[i] = {&world_.bodyLocal[i], 0, 0.0, world_.envFrame[i].link, world_.envFrame[i].reach, true};
   }
   for (const CollisionWorld::EnvGroup& g : world_.envGroups) {
     const int i = world_.envPairs[static_cast<std::size_t>(g.begin)].first;
@@ -787,7 +858,8 @@ bool CollisionContext::robotPairsFree() {
   const Eigen::Index selfRow = world_.selfArmRow(0);  // + pair
   for (std::size_t p = 0; p < world_.selfPairs.size(); ++p) {
     const auto [i, j] = world_.selfPairs[p];
-    const PairMotion motion{&world_.selfLocal[p], bodies[i].owner, world_.bodyReach[i], bodies[j].owner, world_.bodyReach[j]};
+    const auto& [fi, fj] = world_.selfFrames[p];
+    const PairMotion motion{&world_.selfLocal[p], fi.link, fi.reach, fj.link, fj.reach};
     if (!pairFree(kLink, i, linkWorldBounds_[i], kLink, j, linkWorldBounds_[j],
                   shrink(selfRow + static_cast<Eigen::Index>(p)), motion))
       return false;
@@ -819,11 +891,12 @@ bool CollisionContext::objectPairsFree(const ObjectState& object) {
   const int ee = world_.scene().endEffector;
   const PairMotion heldMotion = grasped ? PairMotion{&world_.heldWorldLocal, 0, 0.0, ee, reach, true} : PairMotion{};
   for (std::size_t i = 0; i < bodyShrink_.size(); ++i) {
-    const int link = world_.linkBodies[i].owner;
     const auto r = static_cast<Eigen::Index>(i);
+    const CollisionWorld::BodyFrame& h = world_.heldFrame[i];
+    const CollisionWorld::BodyFrame& e = world_.envFrame[i];
     bodyShrink_[i] = grasped ? shrink(heldBase + r) + reach * shrink(heldRot + r) : shrink(r);
-    bodyMotion_[i] = grasped ? PairMotion{&world_.heldLocal[i], ee, reach, link, world_.bodyReach[i]}
-                             : PairMotion{&world_.bodyLocal[i], 0, 0.0, link, world_.bodyReach[i]};
+    bodyMotion_[i] = grasped ? PairMotion{&world_.heldLocal[i], ee, reach, h.link, h.reach}
+                             : PairMotion{&world_.bodyLocal[i], 0, 0.0, e.link, e.reach};
   }
   for (std::size_t k = 0; k < objectObjects_.size(); ++k) {
     const int kk = static_cast<int>(k);

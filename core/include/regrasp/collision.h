@@ -71,8 +71,9 @@ public:
   std::vector<bool> linkHasBodies;             // per link
   // Lever arms of pairs for certificates (m per rad, 1 per m, per variable): a pair's gap can
   // shrink by at most arms . |dq| when the robot moves by dq. Only the joints between the two
-  // bodies count for a pair on the robot; a held object's arms are base + reach * rot, with
-  // `reach` how far its points are from the end effector's frame under the grasp.
+  // bodies' frames (envFrame, heldFrame, selfFrames) count for a pair on the robot; a held
+  // object's arms are base + reach * rot, with `reach` how far its points are from the end
+  // effector's frame under the grasp.
   std::vector<VectorX> bodyArms;                   // per linkBody, against anything static
   std::vector<VectorX> selfArms;                   // per selfPairs entry
   std::vector<VectorX> heldBase, heldRot;          // per linkBody, against the held object
@@ -104,6 +105,17 @@ public:
     std::vector<int> turning;  // the joints between that turn the moving side
   };
   std::vector<double> bodyReach;                   // per linkBody: farthest point from its link's frame
+  /// A frame a link body's occupied space moves with, and how far from its origin that space
+  /// reaches. A body of revolution about the axis of the joint that turns its link (a cylinder on
+  /// that axis, a sphere centred on it) fills the same space at every angle of that joint, so it
+  /// moves with the link above as well, without that joint's lever arm: a UR wrist's cylinders.
+  struct BodyFrame {
+    int link = 0;
+    double reach = 0.0;
+  };
+  std::vector<BodyFrame> envFrame;                 // per linkBody, against anything static
+  std::vector<BodyFrame> heldFrame;                // per linkBody, against the held object
+  std::vector<std::pair<BodyFrame, BodyFrame>> selfFrames;  // per selfPairs entry
   std::vector<LocalMotion> bodyLocal;              // per linkBody: (world, body)
   std::vector<LocalMotion> selfLocal;              // per selfPairs entry: (first, second)
   std::vector<LocalMotion> heldLocal;              // per linkBody: (held object, body)
