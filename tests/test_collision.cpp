@@ -221,3 +221,56 @@ TEST(Motion, SegmentChecksAreFineEnough) {
   c[1] += 2.2;
   EXPECT_FALSE(segmentValid(ctx, metric, a, c, ObjectState::absent(), check));
 }
+
+TEST(Motion, AGraspsOwnReachBoundsHowFarTheHeldObjectMoves) {
+  // MotionMetric::leverArms(object): with the reach of the grasp held, not of the farthest one,
+  // the bound still covers every point of the object, and is tighter for a bar held at its middle.
+  for (const char* name : {"cage", "mulgp", "mobm"}) {
+    auto scene = loadScene(sourcePath(std::string("scenes/") + name + "/scene.yaml"));
+    const MotionMetric metric(*scene);
+    const RobotModel& m = scene->robot;
+    EXPECT_EQ(metric.leverArms(ObjectState::absent()), metric.leverArms(false)) << name;
+    EXPECT_EQ(metric.leverArms(ObjectState::placed(Pose::Identity())), metric.leverArms(false)) << name;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> n(0.0, 1.0);
+    KinematicsData ka(m), kb(m);
+    double tightest = 0.0;
+    int tighter = 0, trials = 0;
+    for (std::size_t g = 0; g < scene->grasps.size(); ++g) {
+      const auto& chain = scene->grasps[g].chain;
+      for (int trial = 0; trial < 40; ++trial, ++trials) {
+        VectorX p(chain.dimension());
+        for (int i = 0; i < p.size(); ++i) p[i] = chain.joints[i].lower + u(rng) * (chain.joints[i].upper - chain.joints[i].lower);
+        const ObjectState held = ObjectState::grasped(scene->grasps[g].eeInObject(p).inverse());
+        const VectorX arms = metric.leverArms(held);
+        tighter += arms.sum() < metric.leverArms(true).sum() - 1e-9;
+        // Half the trials move every joint, half one joint alone (where the bound is tightest).
+        VectorX a(m.dof()), b(m.dof());
+        const int alone = trial % 2 ? static_cast<int>(u(rng) * m.dof()) % m.dof() : -1;
+        for (int i = 0; i < m.dof(); ++i) {
+          const Variable& v = m.variables()[i];
+          const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
+          a[i] = lo + (hi - lo) * u(rng);
+          b[i] = a[i] + (alone < 0 || alone == i ? 0.05 * n(rng) : 0.0);
+        }
+        m.enforceBounds(b);
+        forwardKinematics(m, scene->robotBase, a, ka);
+        forwardKinematics(m, scene->robotBase, b, kb);
+        const double bound = metric.displacementBound(a, b, arms);
+        for (const auto& geometry : scene->object.geometries) {
+          const auto box = geometry.shape.localBounds();
+          for (int c = 0; c < 8; ++c) {
+            const Vec3 point = held.pose * geometry.origin * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+            const Pose ta = ka.linkPoses[scene->endEffector] * scene->tool, tb = kb.linkPoses[scene->endEffector] * scene->tool;
+            const double moved = (tb * point - ta * point).norm();
+            EXPECT_LE(moved, bound + 1e-9) << name << ", grasp domain " << g << ", trial " << trial;
+            if (bound > 1e-6) tightest = std::max(tightest, moved / bound);
+          }
+        }
+      }
+    }
+    EXPECT_GT(tightest, 0.6) << name << ": not vacuous";
+    EXPECT_GT(tighter, trials / 4) << name << ": most grasps reach less than the farthest one";
+  }
+}

@@ -146,7 +146,7 @@ struct ConnectionPlanner::Impl {
     progressOf.assign(roadmap.edgeCount(), -1);
     culledOf.assign(roadmap.edgeCount(), -1);
     heuristicOf.assign(vertexCount(), -1.0);
-    arms = motion.leverArms(query->object.kind == ObjectState::Kind::Grasped);
+    arms = motion.leverArms(query->object);
     continuous.resize(arms.size());
     for (int i = 0; i < arms.size(); ++i) continuous[i] = world.scene().robot.variables()[i].continuous;
     cullByBoxes = query->object.kind == ObjectState::Kind::Placed && roadmap.bodies() > 0;
@@ -373,9 +373,11 @@ struct ConnectionPlanner::Impl {
       // Carrying states of an edge no transfer has checked yet: the robot's pairs too.
       scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
+    // A roadmap edge keeps the states of its kind whatever the grasp (the farthest grasp's when
+    // carrying), so that its carry label, set by one transfer, holds for the states of the next.
+    const int n = isQueryEdge(e) ? segmentSteps(motion, qa, qb, object, resolution(e)) : steps(e);
     progressOf[e] = static_cast<int>(progress.size());
-    progress.push_back({BisectionWalk(world.scene().robot, qa, qb, segmentSteps(motion, qa, qb, object, resolution(e))),
-                        scope});
+    progress.push_back({BisectionWalk(world.scene().robot, qa, qb, n), scope});
   }
 
   /// A query edge is a new motion that ends up in the returned path unless it is refuted, so

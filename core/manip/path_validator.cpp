@@ -133,10 +133,11 @@ ValidationReport PathValidator::validate(const PlanResult& result, const StopCon
       };
       for (std::size_t w = 0; w < seg.waypoints.size(); ++w)
         check(seg.waypoints[w], transit && eventEnd(w), static_cast<int>(w), [] { return std::string("waypoint"); });
+      const VectorX arms = metric.leverArms(transit ? placed : held);
       for (std::size_t w = 1; w < seg.waypoints.size(); ++w) {
         const VectorX& a = seg.waypoints[w - 1];
         const VectorX& b = seg.waypoints[w];
-        const int n = metric.steps(a, b, report.resolution, !transit);
+        const int n = metric.steps(a, b, report.resolution, arms);
         for (int i = 1; i < n; ++i)
           check(m.interpolate(a, b, static_cast<double>(i) / n), false, static_cast<int>(w) - 1, [&] {
             return "motion after waypoint " + std::to_string(w - 1) + " at " + fmt(static_cast<double>(i) / n) + ":";

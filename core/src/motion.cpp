@@ -84,16 +84,63 @@ MotionMetric::MotionMetric(const Scene& scene) : model_(scene.robot) {
       }
     }
     (pass == 0 ? arms_ : armsCarrying_) = arms;
+    if (pass == 1) continue;
+    // The end effector's ancestors, lowest first, as the sweep above would meet a reach added
+    // at the end effector: a parent's subtree reach is its joint's origin plus the child's.
+    for (int link = scene.endEffector; link >= 0;) {
+      const int ji = links[link].parentJoint;
+      if (ji < 0) break;
+      const Joint& j = joints[ji];
+      CarryJoint c;
+      c.reach = jointR[ji];
+      c.origin = j.origin.translation().norm();
+      auto [var, scale] = m.drivingVariable(ji);
+      if (!(j.mimicJoint >= 0 && var < 0)) {
+        switch (j.type) {
+          case JointType::Revolute:
+          case JointType::Continuous: c.weights.emplace_back(var, std::abs(scale)); break;
+          case JointType::Planar: c.weights.emplace_back(var + 2, 1.0); break;
+          case JointType::Floating:
+            for (int k = 3; k < 6; ++k) c.weights.emplace_back(var + k, 1.0);
+            break;
+          default: break;
+        }
+      }
+      carryChain_.push_back(std::move(c));
+      link = j.parentLink;
+    }
   }
+  tool_ = scene.tool;
+  objectRadius_ = scene.object.radius();
+}
+
+VectorX MotionMetric::leverArms(const ObjectState& object) const {
+  if (object.kind != ObjectState::Kind::Grasped) return arms_;
+  VectorX arms = arms_;
+  double reach = (tool_ * object.pose).translation().norm() + objectRadius_;
+  for (const CarryJoint& c : carryChain_) {
+    if (reach > c.reach)
+      for (const auto& [var, weight] : c.weights) arms[var] += weight * (reach - c.reach);
+    reach = c.origin + reach;
+  }
+  return arms;
+}
+
+double MotionMetric::displacementBound(const VectorX& a, const VectorX& b, const VectorX& arms) const {
+  return model_.difference(a, b).cwiseAbs().dot(arms);
 }
 
 double MotionMetric::displacementBound(const VectorX& a, const VectorX& b, bool carrying) const {
-  return model_.difference(a, b).cwiseAbs().dot(carrying ? armsCarrying_ : arms_);
+  return displacementBound(a, b, carrying ? armsCarrying_ : arms_);
+}
+
+int MotionMetric::steps(const VectorX& a, const VectorX& b, double step, const VectorX& arms) const {
+  const double d = displacementBound(a, b, arms);
+  return std::max(1, static_cast<int>(std::ceil(d / step)));
 }
 
 int MotionMetric::steps(const VectorX& a, const VectorX& b, double step, bool carrying) const {
-  const double d = displacementBound(a, b, carrying);
-  return std::max(1, static_cast<int>(std::ceil(d / step)));
+  return steps(a, b, step, carrying ? armsCarrying_ : arms_);
 }
 
 bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& object, CheckScope scope) {
@@ -183,10 +230,10 @@ void BisectionWalk::certify(CollisionContext& ctx, int first, int last) {
 
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
                   const ObjectState& object, const SegmentCheck& check) {
-  const bool carrying = object.kind == ObjectState::Kind::Grasped && check.scope != CheckScope::RobotOnly;
   if (check.checkEnds && (!stateValid(ctx, a, object, check.scope) || !stateValid(ctx, b, object, check.scope)))
     return false;
-  BisectionWalk walk(ctx.scene().robot, a, b, metric.steps(a, b, check.step, carrying));
+  const VectorX arms = metric.leverArms(check.scope == CheckScope::RobotOnly ? ObjectState::absent() : object);
+  BisectionWalk walk(ctx.scene().robot, a, b, metric.steps(a, b, check.step, arms));
   for (bool free = true; walk.checkNext(ctx, object, check.scope, free);)
     if (!free) return false;
   return true;

@@ -16,12 +16,30 @@ public:
   double displacementBound(const VectorX& a, const VectorX& b, bool carrying) const;
   /// Number of equal sub-steps so no point moves more than `step` metres per sub-step (>= 1).
   int steps(const VectorX& a, const VectorX& b, double step, bool carrying) const;
-  /// Lever arm (m per rad, or 1 per m) of each variable.
+  /// Lever arm (m per rad, or 1 per m) of each variable; `carrying`: with any grasp of any
+  /// grasp domain (the farthest of a 3^d grid of each domain's parameters).
   const VectorX& leverArms(bool carrying) const { return carrying ? armsCarrying_ : arms_; }
+  /// Lever arms of a motion with `object`: the robot's alone unless it is held, then with that
+  /// grasp's own reach (its frame's distance from the end effector's plus the object's radius),
+  /// often much shorter than the farthest grasp's: a bar held at its middle, not at an end.
+  VectorX leverArms(const ObjectState& object) const;
+  /// The bound and the sub-steps for given lever arms.
+  double displacementBound(const VectorX& a, const VectorX& b, const VectorX& arms) const;
+  int steps(const VectorX& a, const VectorX& b, double step, const VectorX& arms) const;
 
 private:
   const RobotModel& model_;
   VectorX arms_, armsCarrying_;
+  /// The joints above the end effector, lowest first: a carried reach c adds to each the arm
+  /// max(reach, c + offset) - reach, times the weight of each variable it drives.
+  struct CarryJoint {
+    double reach = 0.0;   // of the joint's child subtree without a carried object
+    double origin = 0.0;  // length of the joint's origin, added to the offset of the next one up
+    std::vector<std::pair<int, double>> weights;  // (variable, weight)
+  };
+  std::vector<CarryJoint> carryChain_;
+  Pose tool_;
+  double objectRadius_ = 0.0;
 };
 
 /// The path validator's resolution, as a fraction of step_size: planners check what they return
