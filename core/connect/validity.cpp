@@ -20,7 +20,7 @@ EdgeValidity fullEdgeValidity(CollisionContext& ctx, const MotionMetric& metric,
 
 int segmentSteps(const MotionMetric& metric, const VectorX& a, const VectorX& b, const ObjectState& object,
                  double step) {
-  return metric.steps(a, b, step, metric.leverArms(object));
+  return metric.steps(a, b, step, object);
 }
 
 bool pathValid(CollisionContext& ctx, const MotionMetric& metric, const std::vector<VectorX>& path,

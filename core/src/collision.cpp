@@ -253,12 +253,9 @@ VectorX relativeArms(const RobotModel& m, int la, double ra, int lb, double rb) 
   return arms;
 }
 
-// The relative motion of links la and lb as one chain, for the local model of certificates:
-// when every moving joint between them lies on one side (the other link is fixed to their common
-// ancestor), that side's link moves in the other's frame along those joints alone. Returns which
-// moves (0: la, 1: lb; -1: both sides move, or a floating joint) and, in `rotations`, the
-// rotations those joints drive per variable; in `turning`, those joints that turn.
-int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations, std::vector<int>& turning) {
+// The moving joints between links la and lb: those above la and not lb, and those above lb and
+// not la (the joints above both move them together).
+std::pair<std::vector<int>, std::vector<int>> jointsBetween(const RobotModel& m, int la, int lb) {
   const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
   auto side = [&](const std::vector<int>& own, const std::vector<int>& other) {
     std::vector<int> out;
@@ -267,7 +264,16 @@ int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations, std:
         out.push_back(ji);
     return out;
   };
-  const std::vector<int> sa = side(a, b), sb = side(b, a);
+  return {side(a, b), side(b, a)};
+}
+
+// The relative motion of links la and lb as one chain, for the local model of certificates:
+// when every moving joint between them lies on one side (the other link is fixed to their common
+// ancestor), that side's link moves in the other's frame along those joints alone. Returns which
+// moves (0: la, 1: lb; -1: both sides move, or a floating joint) and, in `rotations`, the
+// rotations those joints drive per variable; in `turning`, those joints that turn.
+int oneSidedMotion(const RobotModel& m, int la, int lb, VectorX& rotations, std::vector<int>& turning) {
+  const auto [sa, sb] = jointsBetween(m, la, lb);
   if (!sa.empty() && !sb.empty()) return -1;
   rotations = VectorX::Zero(m.dof());
   turning.clear();
@@ -382,15 +388,6 @@ std::vector<CollisionWorld::BodyFrame> bodyFrames(const RobotModel& m, const Col
   return frames;
 }
 
-// The between-set of two frames: the moving joints above one and not the other.
-std::size_t jointsBetween(const RobotModel& m, int la, int lb) {
-  const std::vector<int> a = jointsAbove(m, la), b = jointsAbove(m, lb);
-  std::size_t count = 0;
-  for (int ji : a) count += m.joints()[ji].type != JointType::Fixed && std::find(b.begin(), b.end(), ji) == b.end();
-  for (int ji : b) count += m.joints()[ji].type != JointType::Fixed && std::find(a.begin(), a.end(), ji) == a.end();
-  return count;
-}
-
 }  // namespace
 
 double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
@@ -484,7 +481,8 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
     double smallest = std::numeric_limits<double>::infinity();
     for (const BodyFrame& x : fa)
       for (const BodyFrame& y : fb) {
-        const std::size_t between = jointsBetween(m, x.link, y.link);
+        const auto [above, below] = jointsBetween(m, x.link, y.link);
+        const std::size_t between = above.size() + below.size();
         const double arms = relativeArms(m, x.link, x.reach, y.link, y.reach).sum();
         if (between < fewest || (between == fewest && arms < smallest)) {
           fewest = between;

@@ -143,6 +143,11 @@ int MotionMetric::steps(const VectorX& a, const VectorX& b, double step, bool ca
   return steps(a, b, step, carrying ? armsCarrying_ : arms_);
 }
 
+int MotionMetric::steps(const VectorX& a, const VectorX& b, double step, const ObjectState& object) const {
+  if (object.kind != ObjectState::Kind::Grasped) return steps(a, b, step, arms_);  // no copy of the arms
+  return steps(a, b, step, leverArms(object));
+}
+
 bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& object, CheckScope scope) {
   switch (scope) {
     case CheckScope::Full: return ctx.valid(q, object);
@@ -232,8 +237,8 @@ bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const Vecto
                   const ObjectState& object, const SegmentCheck& check) {
   if (check.checkEnds && (!stateValid(ctx, a, object, check.scope) || !stateValid(ctx, b, object, check.scope)))
     return false;
-  const VectorX arms = metric.leverArms(check.scope == CheckScope::RobotOnly ? ObjectState::absent() : object);
-  BisectionWalk walk(ctx.scene().robot, a, b, metric.steps(a, b, check.step, arms));
+  const int n = metric.steps(a, b, check.step, check.scope == CheckScope::RobotOnly ? ObjectState::absent() : object);
+  BisectionWalk walk(ctx.scene().robot, a, b, n);
   for (bool free = true; walk.checkNext(ctx, object, check.scope, free);)
     if (!free) return false;
   return true;

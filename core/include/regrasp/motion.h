@@ -23,9 +23,10 @@ public:
   /// grasp's own reach (its frame's distance from the end effector's plus the object's radius),
   /// often much shorter than the farthest grasp's: a bar held at its middle, not at an end.
   VectorX leverArms(const ObjectState& object) const;
-  /// The bound and the sub-steps for given lever arms.
+  /// The bound and the sub-steps for given lever arms, and the sub-steps of a motion with `object`.
   double displacementBound(const VectorX& a, const VectorX& b, const VectorX& arms) const;
   int steps(const VectorX& a, const VectorX& b, double step, const VectorX& arms) const;
+  int steps(const VectorX& a, const VectorX& b, double step, const ObjectState& object) const;
 
 private:
   const RobotModel& model_;
