@@ -29,17 +29,6 @@ std::shared_ptr<const Scene> bundled(const std::string& name) {
   return loadScene(sourcePath("scenes/" + name + "/scene.yaml"));
 }
 
-VectorX uniform(const RobotModel& m, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  VectorX q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    const Variable& v = m.variables()[i];
-    const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
-    q[i] = lo + (hi - lo) * u(rng);
-  }
-  return q;
-}
-
 // The held object's pose in the tool frame for the middle of grasp domain g.
 Pose heldPose(const Scene& s, int g) {
   const auto& chain = s.grasps[g].chain;
@@ -126,7 +115,7 @@ TEST_P(Certificates, BodiesOfRevolutionFillTheSameSpaceCarriedByTheLinkAbove) {
   KinematicsData ka(m), kb(m);
   std::mt19937_64 rng(9);
   for (int trial = 0; trial < 50; ++trial) {
-    const VectorX a = uniform(m, rng), b = uniform(m, rng);
+    const VectorX a = uniformConfig(m, rng), b = uniformConfig(m, rng);
     forwardKinematics(m, scene->robotBase, a, ka);
     forwardKinematics(m, scene->robotBase, b, kb);
     for (const auto& [i, frame] : moved) {
@@ -176,7 +165,7 @@ TEST_P(Certificates, ArmsBoundHowFarPointsMoveAndGapsChange) {
   std::normal_distribution<double> n(0.0, 1.0);
   double tightest = 0.0;  // largest ratio of a measured change to its bound
   for (int trial = 0; trial < 300; ++trial) {
-    const VectorX a = uniform(m, rng);
+    const VectorX a = uniformConfig(m, rng);
     VectorX dq(m.dof());
     for (int i = 0; i < m.dof(); ++i) dq[i] = 0.02 * n(rng);
     const VectorX b = a + dq;
@@ -270,7 +259,7 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   double tightestExact = 0.0;
   int tighterExact = 0;  // where the exact second order and the cubic rest are below rho S t^2
   for (int trial = 0; trial < 100; ++trial) {
-    const VectorX a = uniform(m, rng);
+    const VectorX a = uniformConfig(m, rng);
     VectorX dq(m.dof());
     for (int i = 0; i < m.dof(); ++i) dq[i] = 0.004 * n(rng);
     const VectorX step = dq.cwiseAbs();
@@ -367,7 +356,7 @@ TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {
   int certified = 0, wide = 0, lopsided = 0, blockedFarther = 0;
   for (int trial = 0; trial < 1500; ++trial) {
     const auto& [object, scope] = cases[trial % cases.size()];
-    const VectorX q = uniform(m, rng);
+    const VectorX q = uniformConfig(m, rng);
     // A step in a random direction moving no point more than 1 cm, as a motion's sub-step does.
     VectorX dir(m.dof());
     for (int i = 0; i < m.dof(); ++i) dir[i] = u(rng);
@@ -432,7 +421,7 @@ TEST_P(CertifiedMotions, CertificatesEndBeforeTheFirstContact) {
   };
   for (int trial = 0; trial < 3000; ++trial) {
     const auto& [object, scope] = cases[trial % cases.size()];
-    VectorX q = uniform(m, rng);
+    VectorX q = uniformConfig(m, rng);
     if (!stateValid(*plain, q, object, scope)) continue;
     // The odd trials start a fraction of a step from a contact and leave in a new direction, where
     // how the motion curves matters most.
@@ -468,12 +457,12 @@ TEST_P(CertifiedMotions, SegmentVerdictsAreThoseOfCheckingEveryState) {
     const ObjectState object = trial % 3 == 0   ? ObjectState::absent()
                                : trial % 3 == 1 ? ObjectState::placed(resting)
                                                 : ObjectState::grasped(heldPose(*scene, 0));
-    VectorX a = uniform(m, rng);
+    VectorX a = uniformConfig(m, rng);
     if (!plain->valid(a, object)) continue;
     // Short motions are mostly free, motions to anywhere mostly blocked.
     VectorX b = a;
     if (trial % 2 == 0) {
-      b = uniform(m, rng);
+      b = uniformConfig(m, rng);
     } else {
       for (int i = 0; i < m.dof(); ++i) b[i] += 0.6 * u(rng);
       m.enforceBounds(b);

@@ -165,12 +165,7 @@ TEST(Collision, CapsuleCullingAgreesWithPlainFcl) {
   };
   int free = 0, colliding = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    VectorX q(m.dof());
-    for (int i = 0; i < m.dof(); ++i) {
-      const auto& v = m.variables()[i];
-      const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
-      q[i] = lo + (hi - lo) * u(rng);
-    }
+    const VectorX q = uniformConfig(m, rng);
     const Pose bar = Eigen::Translation3d(-0.7 + 1.4 * u(rng), -0.7 + 1.4 * u(rng), 0.6 * u(rng)) *
                      Eigen::AngleAxisd(kPi * u(rng), Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized());
     forwardKinematics(m, scene->robotBase, q, kin);
@@ -246,14 +241,11 @@ TEST(Motion, AGraspsOwnReachBoundsHowFarTheHeldObjectMoves) {
         const VectorX arms = metric.leverArms(held);
         tighter += arms.sum() < metric.leverArms(true).sum() - 1e-9;
         // Half the trials move every joint, half one joint alone (where the bound is tightest).
-        VectorX a(m.dof()), b(m.dof());
         const int alone = trial % 2 ? static_cast<int>(u(rng) * m.dof()) % m.dof() : -1;
-        for (int i = 0; i < m.dof(); ++i) {
-          const Variable& v = m.variables()[i];
-          const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
-          a[i] = lo + (hi - lo) * u(rng);
-          b[i] = a[i] + (alone < 0 || alone == i ? 0.05 * n(rng) : 0.0);
-        }
+        const VectorX a = uniformConfig(m, rng);
+        VectorX b = a;
+        for (int i = 0; i < m.dof(); ++i)
+          if (alone < 0 || alone == i) b[i] += 0.05 * n(rng);
         m.enforceBounds(b);
         forwardKinematics(m, scene->robotBase, a, ka);
         forwardKinematics(m, scene->robotBase, b, kb);

@@ -4,11 +4,14 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli.h"
+#include "regrasp/math.h"
+#include "regrasp/robot_model.h"
 
 namespace regrasp::test {
 
@@ -18,6 +21,18 @@ inline std::string sharedRobots() { return REGRASP_SHARED_ROBOTS; }
 inline bool exists(const std::string& p) {
   struct stat st {};
   return ::stat(p.c_str(), &st) == 0;
+}
+
+/// A configuration drawn uniformly within the joint bounds (continuous joints over one turn).
+inline VectorX uniformConfig(const RobotModel& m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  VectorX q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    const Variable& v = m.variables()[static_cast<std::size_t>(i)];
+    const double lo = v.continuous ? -kPi : v.lower, hi = v.continuous ? kPi : v.upper;
+    q[i] = lo + (hi - lo) * u(rng);
+  }
+  return q;
 }
 
 /// Skips the current test when ../shared/robots is absent.
