@@ -174,7 +174,8 @@ struct ConnectionPlanner::Impl {
     request.maxIterations = 50;
     request.tolerance = 2e-3;
     VectorX out = q;
-    if (!solveIkLocal(s.robot, s.robotBase, request, out, kin) || !s.robot.withinBounds(out)) return std::nullopt;
+    if (!solveIkLocal(s.robot, s.robotBase, request, out, kin, nullptr, true) || !s.robot.withinBounds(out))
+      return std::nullopt;
     return out;
   }
 

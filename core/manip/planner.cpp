@@ -108,7 +108,7 @@ struct ManipulationPlanner::Impl {
     r.variables = scene->passiveVariables;
     r.tolerance = 1e-7;
     VectorX out = q;
-    if (!solveIkLocal(scene->robot, scene->robotBase, r, out, kin)) return std::nullopt;
+    if (!solveIkLocal(scene->robot, scene->robotBase, r, out, kin, nullptr, true)) return std::nullopt;
     if (scene->robot.distance(q, out) > 4 * settings.maxJointStep) return std::nullopt;
     return out;
   }

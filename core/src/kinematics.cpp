@@ -112,7 +112,14 @@ std::array<Vec3, 3> floatingRateAxes(const Mat3& r, const Mat3& child) {
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
                                                       const Pose& tip) {
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.dof());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  linkJacobian(model, data, link, tip, J);
+  return J;
+}
+
+void linkJacobian(const RobotModel& model, const KinematicsData& data, int link, const Pose& tip,
+                  Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  J.setZero(6, model.dof());
   const Vec3 p = (data.linkPoses[link] * tip).translation();
   const auto& joints = model.joints();
   for (int ji = model.links()[link].parentJoint; ji >= 0; ji = model.links()[joints[ji].parentLink].parentJoint) {
@@ -154,7 +161,6 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model, c
       }
     }
   }
-  return J;
 }
 
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
@@ -270,31 +276,33 @@ Vec3 RelativeAcceleration::gradient(const Vec3& n) const {
 
 namespace {
 
-std::vector<int> solvedVariables(const RobotModel& model, const IkRequest& r) {
+const std::vector<int>& solvedVariables(const RobotModel& model, const IkRequest& r) {
   return r.variables.empty() ? model.chainVariables(r.link) : r.variables;
 }
 
 }  // namespace
 
 bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& request, VectorX& q, KinematicsData& data,
-                  double* residual) {
-  const std::vector<int> vars = solvedVariables(model, request);
+                  double* residual, bool kinematicsAtQ) {
+  const std::vector<int>& vars = solvedVariables(model, request);
   const int n = static_cast<int>(vars.size());
-  forwardKinematics(model, base, q, data);
+  if (!kinematicsAtQ) forwardKinematics(model, base, q, data);
   Eigen::Matrix<double, 6, 1> e = poseError(data.linkPoses[request.link] * request.tip, request.target);
   double err = e.norm();
   double lambda = 1e-3;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> Js(6, n);
-  VectorX trial = q;
+  // Buffers reused by every iteration: local solves run for every escape and continuation.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J, Js(6, n);
+  VectorX trial = q, dq(n);
   bool atQ = true;  // data holds q's kinematics (not a rejected trial's)
   for (int it = 0; it < request.maxIterations && err > request.tolerance; ++it) {
-    const auto J = linkJacobian(model, data, request.link, request.tip);
+    linkJacobian(model, data, request.link, request.tip, J);
     for (int k = 0; k < n; ++k) Js.col(k) = J.col(vars[k]);
+    const Eigen::Matrix<double, 6, 6> JJt = Js * Js.transpose();
     bool improved = false;
     // Levenberg-Marquardt: grow the damping until the step reduces the error.
     for (int tries = 0; tries < 8 && !improved; ++tries) {
-      const Eigen::Matrix<double, 6, 6> A = Js * Js.transpose() + lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity();
-      VectorX dq = Js.transpose() * A.ldlt().solve(e);
+      const Eigen::Matrix<double, 6, 6> A = JJt + lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity();
+      dq.noalias() = Js.transpose() * A.ldlt().solve(e);
       const double norm = dq.norm();
       if (norm > 0.5) dq *= 0.5 / norm;  // trust region: large steps jump between IK branches
       trial = q;
@@ -326,7 +334,7 @@ IkResult solveIk(const RobotModel& model, const Pose& base, const IkRequest& req
     throw std::invalid_argument("solveIk: invalid end-effector link");
   IkResult result;
   result.bestResidual = std::numeric_limits<double>::infinity();
-  const std::vector<int> vars = solvedVariables(model, request);
+  const std::vector<int>& vars = solvedVariables(model, request);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int attempt = 0; attempt <= request.restarts; ++attempt) {
     VectorX q = q0;

@@ -413,6 +413,11 @@ void RobotModel::finalize() {
       for (int k = 0; k < src.variableCount; ++k) movesWith_[li][src.firstVariable + k] = true;
     }
   }
+  // Variables are numbered parents-first, so these are in root-to-tip order.
+  chainVariables_.assign(links_.size(), {});
+  for (std::size_t li = 0; li < links_.size(); ++li)
+    for (int v = 0; v < dof(); ++v)
+      if (movesWith_[li][v]) chainVariables_[li].push_back(v);
 }
 
 int RobotModel::linkIndex(const std::string& n) const {
@@ -427,13 +432,6 @@ int RobotModel::variableIndex(const std::string& n) const {
   for (std::size_t i = 0; i < variables_.size(); ++i)
     if (variables_[i].name == n) return static_cast<int>(i);
   return -1;
-}
-
-std::vector<int> RobotModel::chainVariables(int link) const {
-  std::vector<int> out;
-  for (int v = 0; v < dof(); ++v)
-    if (movesWith_[link][v]) out.push_back(v);
-  return out;  // variables are numbered parents-first, so this is root-to-tip order
 }
 
 std::pair<int, double> RobotModel::mimicSource(int joint) const {

@@ -24,6 +24,9 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
 Eigen::Matrix<double, 6, Eigen::Dynamic> linkJacobian(const RobotModel& model,
                                                       const KinematicsData& data, int link,
                                                       const Pose& tip = Pose::Identity());
+/// The same into J (resized), for loops that reuse one buffer.
+void linkJacobian(const RobotModel& model, const KinematicsData& data, int link, const Pose& tip,
+                  Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
 
 /// Velocity of every link for the joint-space velocity dq (world frame): `angular[l]` and the
 /// velocity `linear[l]` of the link frame's origin. Requires forwardKinematics first; the same
@@ -83,8 +86,9 @@ IkResult solveIk(const RobotModel& model, const Pose& base, const IkRequest& req
                  const VectorX& q0, KinematicsData& data, std::mt19937_64& rng);
 
 /// Single local solve from q (no restarts): continues a solution along a path. Returns
-/// false when it does not converge within request.maxIterations.
+/// false when it does not converge within request.maxIterations. `kinematicsAtQ`: data already
+/// holds q's kinematics (a caller that set the target from them), so they are not computed again.
 bool solveIkLocal(const RobotModel& model, const Pose& base, const IkRequest& request,
-                  VectorX& q, KinematicsData& data, double* residual = nullptr);
+                  VectorX& q, KinematicsData& data, double* residual = nullptr, bool kinematicsAtQ = false);
 
 }  // namespace regrasp

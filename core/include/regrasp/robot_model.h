@@ -88,7 +88,7 @@ public:
   int variableIndex(const std::string& name) const;
   const std::vector<std::string>& warnings() const { return warnings_; }
   /// Variables on the path from the root to `link`, in root-to-tip order.
-  std::vector<int> chainVariables(int link) const;
+  const std::vector<int>& chainVariables(int link) const { return chainVariables_[static_cast<std::size_t>(link)]; }
   /// Links whose poses change with variable v (the subtree below its joint).
   bool linkMovesWith(int link, int variable) const;
   /// The variable that ultimately drives 1-DoF joint `joint` through mimic chains, and the
@@ -119,6 +119,7 @@ private:
   std::map<std::string, int> linkByName_, jointByName_;
   std::vector<std::string> warnings_;
   std::vector<std::vector<bool>> movesWith_;  // [link][variable]
+  std::vector<std::vector<int>> chainVariables_;  // [link]: the variables it moves with, in order
   std::array<double, 4> planarBounds_{0, 0, 0, 0};  // of a base added by addPlanarBase
 };
 
