@@ -102,6 +102,10 @@ struct ConnectionPlanner::Impl {
   bool cullByBoxes = false;
   std::vector<signed char> culledOf;  // per roadmap edge: -1 not yet known, else its swept boxes miss
   std::vector<double> heuristicOf;    // per vertex, -1 until computed
+  // The roadmap edges and nodes whose entries above this query wrote, so that the next one
+  // resets those alone: most queries touch a handful of the roadmap's thousands of edges.
+  std::vector<int> dirtyEdges, dirtyNodes;
+  bool resetAll = true;  // the roadmap is new: every entry is reset
   VectorX arms;                       // lever arms of this query's resolution
   std::vector<char> continuous;
   ConnectionResult result;
@@ -140,12 +144,31 @@ struct ConnectionPlanner::Impl {
     touched.clear();
     queryEdges.clear();
     extraAdj.resize(vertexCount());
-    nodeLabel.assign(vertexCount(), NodeLabel::Unknown);
-    edgeLabel.assign(roadmap.edgeCount(), EdgeLabel::Unknown);
+    const auto edges = static_cast<std::size_t>(roadmap.edgeCount());
+    if (resetAll) {
+      nodeLabel.assign(vertexCount(), NodeLabel::Unknown);
+      edgeLabel.assign(edges, EdgeLabel::Unknown);
+      progressOf.assign(edges, -1);
+      culledOf.assign(edges, -1);
+      heuristicOf.assign(vertexCount(), -1.0);
+      resetAll = false;
+    } else {
+      edgeLabel.resize(edges);  // drops the last query's edges
+      progressOf.resize(edges);
+      for (int e : dirtyEdges) {
+        edgeLabel[e] = EdgeLabel::Unknown;
+        progressOf[e] = -1;
+        culledOf[e] = -1;
+      }
+      for (int v = roadmap.nodeCount(); v < vertexCount(); ++v) dirtyNodes.push_back(v);
+      for (int v : dirtyNodes) {
+        nodeLabel[v] = NodeLabel::Unknown;
+        heuristicOf[v] = -1.0;
+      }
+    }
+    dirtyEdges.clear();
+    dirtyNodes.clear();
     progress.clear();
-    progressOf.assign(roadmap.edgeCount(), -1);
-    culledOf.assign(roadmap.edgeCount(), -1);
-    heuristicOf.assign(vertexCount(), -1.0);
     arms = motion.leverArms(query->object);
     continuous.resize(arms.size());
     for (int i = 0; i < arms.size(); ++i) continuous[i] = world.scene().robot.variables()[i].continuous;
@@ -244,6 +267,7 @@ struct ConnectionPlanner::Impl {
   double heuristic(int v) {
     double& h = heuristicOf[v];
     if (h < 0.0) {
+      dirtyNodes.push_back(v);
       const VectorX& a = vertex(v);
       const VectorX& b = vertex(goalNode());
       double bound = 0.0;  // MotionMetric::displacementBound without allocating
@@ -316,7 +340,10 @@ struct ConnectionPlanner::Impl {
   /// Roadmap edge e's swept boxes miss the resting object (cached per query).
   bool culled(int e) {
     signed char& c = culledOf[e];
-    if (c < 0) c = mayTouchObject(roadmap.edgeSweep(e)) ? 0 : 1;
+    if (c < 0) {
+      dirtyEdges.push_back(e);
+      c = mayTouchObject(roadmap.edgeSweep(e)) ? 0 : 1;
+    }
     return c == 1;
   }
 
@@ -339,6 +366,7 @@ struct ConnectionPlanner::Impl {
   bool nodeValid(int v) {
     NodeLabel& l = nodeLabel[v];
     if (l == NodeLabel::Unknown) {
+      dirtyNodes.push_back(v);
       bool free;
       if (v >= roadmap.nodeCount())  // an escape configuration: all pairs
         free = checkedAsEnd(v == escapeNode(startNode()) ? startNode() : goalNode(), true);
@@ -349,7 +377,13 @@ struct ConnectionPlanner::Impl {
     return l == NodeLabel::Valid;
   }
 
+  /// Roadmap edge e's entries written by this query.
+  void dirty(int e) {
+    if (!isQueryEdge(e)) dirtyEdges.push_back(e);
+  }
+
   void settle(int e, bool free) {
+    dirty(e);
     edgeLabel[e] = free ? EdgeLabel::Free : EdgeLabel::Blocked;
     ++result.edgesLabelled;
     if (!free) ++result.blockedEdges;
@@ -377,6 +411,7 @@ struct ConnectionPlanner::Impl {
     // A roadmap edge keeps the states of its kind whatever the grasp (the farthest grasp's when
     // carrying), so that its carry label, set by one transfer, holds for the states of the next.
     const int n = isQueryEdge(e) ? segmentSteps(motion, qa, qb, object, resolution(e)) : steps(e);
+    dirty(e);
     progressOf[e] = static_cast<int>(progress.size());
     progress.push_back({BisectionWalk(world.scene().robot, qa, qb, n), scope});
   }
@@ -524,7 +559,10 @@ struct ConnectionPlanner::Impl {
           result.status = stopStatus(stop);
           return true;
         } else {
-          for (int m = i; m < j; ++m) edgeLabel[edges[m]] = EdgeLabel::Unrepairable;
+          for (int m = i; m < j; ++m) {
+            dirty(edges[m]);
+            edgeLabel[edges[m]] = EdgeLabel::Unrepairable;
+          }
           failed = true;
         }
         i = j;
@@ -654,6 +692,7 @@ struct ConnectionPlanner::Impl {
         }
       }
     }
+    resetAll = true;
     stepsTransit.resize(roadmap.edgeCount());
     stepsCarry.resize(roadmap.edgeCount());
     for (int e = 0; e < roadmap.edgeCount(); ++e) {

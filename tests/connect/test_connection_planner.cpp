@@ -363,6 +363,47 @@ struct Cage : ::testing::Test {
 };
 
 TEST_F(Cage, TransitQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::Transit); }
+
+TEST_F(Cage, AQueryIsAnsweredAsOnAFreshPlanner) {
+  // Each query resets only the labels the one before wrote (most touch a handful of the
+  // roadmap's edges): answered in the opposite order by a second planner, transit queries (which
+  // leave nothing in the roadmap, unlike a transfer's carry labels) give the same paths for the
+  // same checks, the ones labelled on the roadmap too. Without escapes, so that the roadmap is
+  // searched.
+  ConnectionQuerySampler sampler(*world, scene->planner, 31);
+  std::vector<ConnectionQuery> queries;
+  for (int i = 0; i < 80 && queries.size() < 24; ++i) {
+    if (auto d = sampler.transit(*ctx)) {
+      d->query.escapeDistance = 0.0;
+      queries.push_back(d->query);
+    }
+  }
+  ASSERT_GE(queries.size(), 16u);
+  ConnectionPlanner other(*world, scene->planner, 5);
+  other.buildStaticRoadmap(*ctx, StopCondition());
+  std::vector<ConnectionResult> forward, backward(queries.size());
+  for (const ConnectionQuery& q : queries) forward.push_back(planner->plan(q, *ctx, StopCondition()));
+  for (std::size_t i = queries.size(); i-- > 0;) backward[i] = other.plan(queries[i], *ctx, StopCondition());
+  int compared = 0, onRoadmap = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const ConnectionResult &a = forward[i], &b = backward[i];
+    ASSERT_TRUE(a.solved() && b.solved()) << "query " << i;
+    for (const ConnectionResult* r : {&a, &b}) {
+      std::string why;
+      EXPECT_TRUE(pathValid(*ctx, planner->motionMetric(), r->path, queries[i].object,
+                            kValidationResolution * scene->planner.stepSize, &why))
+          << "query " << i << ": " << why;
+    }
+    if (a.repairs > 0 || b.repairs > 0 || a.fallback || b.fallback) continue;  // RRT draws differ by order
+    ++compared;
+    onRoadmap += a.searches > 0;
+    EXPECT_EQ(a.path, b.path) << "query " << i;
+    EXPECT_EQ(a.checks, b.checks) << "query " << i;
+    EXPECT_EQ(a.edgesLabelled, b.edgesLabelled) << "query " << i;
+  }
+  EXPECT_GE(compared, 6);
+  EXPECT_GE(onRoadmap, 2) << "queries answered through the roadmap, of " << compared;
+}
 TEST_F(Cage, TransferQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::Transfer); }
 
 }  // namespace
