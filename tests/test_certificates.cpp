@@ -10,7 +10,6 @@
 #include <string>
 
 #include "regrasp/collision.h"
-#include "regrasp/connect/query_sampler.h"
 #include "regrasp/kinematics.h"
 #include "regrasp/motion.h"
 #include "test_support.h"
@@ -342,56 +341,6 @@ TEST_P(Certificates, LocalModelBoundsHowFarPointsMove) {
   std::printf("[ %s ] across an axis: %d of %d bounds below rho S t^2, tightest at %.2f of its bound; exact second "
               "order: %d below, the rest at most %.2f of its bound\n",
               GetParam(), tighterAcross, axes, tightestAcross, tighterExact, tightestExact);
-}
-
-TEST(Certificates, AnObjectLiftedOffItsSupportIsCertifiedAheadAsItRecedes) {
-  // A held object resting 1 mm above its support, lifted straight up as a transfer's escape lifts
-  // it: moving away from the support, its gap grows at first order and only the motion's curving
-  // can close it, so the certificate reaches far ahead (the old bound, which counted a receding
-  // side as still, stopped at sqrt(gap / curvature): 2-4 steps of the Cage's lifts). Behind, into
-  // the support, it stays below a step. Certified one way only, a check reaches at least as far
-  // that way as certified both ways, and every state it covers is free.
-  auto scene = bundled("cage");
-  const CollisionWorld world(scene);
-  CollisionContext ctx(world), plain(world);
-  const MotionMetric metric(*scene);
-  const RobotModel& m = scene->robot;
-  ConnectionQuerySampler sampler(world, scene->planner, 5);
-  KinematicsData kin(m);
-  int lifts = 0, far = 0;
-  for (int draw = 0; draw < 40 && lifts < 12; ++draw) {
-    const auto d = sampler.transfer(plain);
-    if (!d) continue;
-    const VectorX& q = d->query.from;
-    const ObjectState& object = d->query.object;
-    forwardKinematics(m, scene->robotBase, q, kin);
-    IkRequest up;
-    up.link = scene->endEffector;
-    up.tip = scene->tool;
-    up.target = Eigen::Translation3d(0.0, 0.0, 0.08) * (kin.linkPoses[scene->endEffector] * scene->tool);
-    up.tolerance = 1e-6;
-    VectorX top = q;
-    if (!solveIkLocal(m, scene->robotBase, up, top, kin) || !plain.valid(top, object)) continue;
-    const int n = metric.steps(q, top, scene->planner.stepSize, object);
-    const VectorX step = m.difference(q, top) / n;
-    const double cap = n / 2 + 1;
-    Certificate both, ahead;
-    ASSERT_TRUE(ctx.certifiedValid(q, object, CheckScope::Full, step, cap, both));
-    ASSERT_TRUE(ctx.certifiedValid(q, object, CheckScope::Full, step, Certificate{cap, 0.0}, ahead));
-    ++lifts;
-    EXPECT_LT(both.backward, 1.0) << "draw " << draw;
-    EXPECT_EQ(ahead.backward, 0.0);
-    EXPECT_GE(ahead.forward, both.forward) << "draw " << draw;
-    far += ahead.forward >= 8.0;
-    for (int k = 1; k <= 4 * static_cast<int>(ahead.forward); ++k) {  // quarter steps
-      const double t = 0.25 * k;
-      if (t >= ahead.forward) break;
-      EXPECT_TRUE(plain.valid(q + t * step, object)) << "draw " << draw << ": t = " << t << " of " << ahead.forward
-                                                     << ", " << plain.lastCollision();
-    }
-  }
-  ASSERT_GE(lifts, 8);
-  EXPECT_GE(far, lifts * 3 / 4) << "lifts certified 8 steps ahead or more, of " << lifts;
 }
 
 TEST_P(CertifiedMotions, StatesWithinACertificateAreFree) {

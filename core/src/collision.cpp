@@ -614,9 +614,8 @@ void CollisionContext::updateRobot(const VectorX& q) {
 
 namespace {
 
-// A speed computed in floating point, nudged up so that rounding cannot make it too small (or,
-// for a side moving away, too far below zero).
-double speedBound(double v) { return v + std::abs(v) * 1e-9 + 1e-12; }
+// A speed computed in floating point, nudged up so that rounding cannot make it too small.
+double speedBound(double v) { return v * (1.0 + 1e-9) + 1e-12; }
 
 // Squared distance between two boxes: its root bounds the distance of anything they contain.
 double boxGapSquared(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
@@ -650,21 +649,13 @@ double gapSteps(double gap, double shrink, double speed, double quad) {
   return steps;
 }
 
-// Steps a separation lasts when it closes by at most closing t + quad t^2 after t steps, where
-// `closing` < 0 is a side moving away: the gap first grows, and only the second-order term can
-// close it. The positive root either way (each form free of cancellation for its sign).
-double closingSteps(double separation, double closing, double quad) {
-  if (closing >= 0.0) return gapSteps(separation, std::numeric_limits<double>::infinity(), closing, quad);
-  if (!(quad > 0.0)) return std::numeric_limits<double>::infinity();
-  return (-closing + std::sqrt(closing * closing + 4.0 * quad * separation)) / (2.0 * quad);
-}
-
-// Likewise with a cubic term, from below: the quadratic's root t0 bounds it above, and before t0
-// the cubic term is at most cubic t0 t^2.
-double cubicSteps(double separation, double closing, double quad, double cubic) {
+// Steps a separation lasts when it closes by at most speed t + quad t^2 + cubic t^3 after t
+// steps, from below: the quadratic's root t0 bounds it above, and before t0 the cubic term is at
+// most cubic t0 t^2.
+double cubicSteps(double separation, double speed, double quad, double cubic) {
   const double inf = std::numeric_limits<double>::infinity();
-  const double above = closingSteps(separation, closing, quad);
-  return above == inf ? inf : closingSteps(separation, closing, quad + cubic * above);
+  const double above = gapSteps(separation, inf, speed, quad);
+  return above == inf ? inf : gapSteps(separation, inf, speed, quad + cubic * above);
 }
 
 }  // namespace
@@ -682,6 +673,7 @@ void CollisionContext::separatingAxes(Pending& p) {
   const Pose& ta = p.a->getTransform();
   const Pose& tb = p.b->getTransform();
   const Vec3 apart = (p.rate.movingIsA ? 1.0 : -1.0) * (ta * p.boundsA->center() - tb * p.boundsB->center());
+  const double inf = std::numeric_limits<double>::infinity();
   const double cubic = p.rate.rho * p.rate.rho * p.shrink / 6.0;
   std::optional<RelativeAcceleration> acceleration;  // the pair's, for every axis followed
   // The separating axes, widest first: the widest usually lasts longest. Only the two widest
@@ -705,19 +697,17 @@ void CollisionContext::separatingAxes(Pending& p) {
     if (axis.dot(apart) < 0.0) axis = -axis;
     const double away = axis.dot(p.rate.linear);
     const double turn = axis.cross(p.rate.angular).norm() * p.rate.reach;
-    // Below zero when the moving side recedes along the axis faster than its turning can bring
-    // any of its points closer: the separation then grows at first order.
-    const double closingAhead = speedBound(turn - away);
-    const double closingBehind = speedBound(turn + away);
+    const double closingAhead = speedBound(std::max(0.0, turn - away));
+    const double closingBehind = speedBound(std::max(0.0, turn + away));
     // Each way it lasts at most separation / closing speed (the first-order term alone): an axis
     // that cannot beat the best so far either way is left at that.
-    auto most = [&](double closing) { return closing > 0.0 ? std::min(steps_, separation / closing) : steps_; };
-    const bool ahead = ahead_ && most(closingAhead) > p.forward, behind = behind_ && most(closingBehind) > p.backward;
+    auto most = [&](double closing) { return std::min(steps_, separation / closing); };
+    const bool ahead = most(closingAhead) > p.forward, behind = most(closingBehind) > p.backward;
     if (!ahead && !behind) continue;
     double quadAcross = -1.0;  // rho_n S, on demand: the turning joints' rotation across the axis
     double quadExact = -1.0;   // half the moving points' largest acceleration towards the other side
     auto lasting = [&](double closing) {
-      const double quadratic = closingSteps(separation, closing, p.quad);
+      const double quadratic = gapSteps(separation, inf, closing, p.quad);
       if (quadratic >= steps_) return quadratic;
       if (quadAcross < 0.0) {
         double rhoAcross = 0.0;
@@ -806,7 +796,7 @@ bool CollisionContext::closePairFree(int kindA, int a, int kindB, int b, bool ov
   if (gap < need) {
     Pending p{object(kindA, a), object(kindB, b), &body(kindA, a).bounds, &body(kindB, b).bounds, shrink, quad, gap, rate,
               0.0, 0.0, 0.0, false, worthDistance(*body(kindA, a).geometry, *body(kindB, b).geometry)};
-    p.steps = lasting(p);
+    p.steps = p.lasts();
     pending_.push_back(p);
   }
   return true;
@@ -962,12 +952,10 @@ bool CollisionContext::objectValid(const VectorX& q, const ObjectState& object) 
 }
 
 bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope,
-                                      const VectorX& step, const Certificate& cap, Certificate& certificate) {
+                                      const VectorX& step, double cap, Certificate& certificate) {
   ++counters.checks;
   updateRobot(q);
-  ahead_ = cap.forward > 0.0;
-  behind_ = cap.backward > 0.0;
-  steps_ = std::max({0.0, cap.forward, cap.backward});
+  steps_ = std::max(0.0, cap);
   absStep_ = step.cwiseAbs();
   shrinks_.noalias() = world_.armRows * absStep_;
   step_ = &step;
@@ -983,9 +971,8 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
     // Boxes and capsules gave each pending pair a lower bound of its gap. Refining them from the
     // tightest on, the certificate is final once the next pair's bound cannot lower it: the same
     // as with every pending gap exact, for the few fcl::distance calls of the pairs that limit it.
-    // Over the ways certified: a way capped at 0 stays at 0.
     double steps = steps_;
-    double forward = std::max(0.0, cap.forward), backward = std::max(0.0, cap.backward);  // of the pairs refined to the end
+    double forward = steps_, backward = steps_;  // of the pairs refined to the end
     std::size_t left = pending_.size();
     while (left > 0) {
       // The pending pair with the tightest bound (a few are refined, so no full sort).
@@ -997,7 +984,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       if (!p.boxed) {  // the boxes' separation first: a few dozen flops, where GJK iterates
         p.boxed = true;
         separatingAxes(p);
-        p.steps = lasting(p);
+        p.steps = p.lasts();
         continue;  // the pair stays pending, with its new bound
       }
       if (!p.refine) {  // its bound is final, and every other one is larger
@@ -1009,7 +996,7 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
       fcl::DistanceResultd result;
       fcl::distance(p.a, p.b, request, result);
       p.gap = std::max(p.gap, result.min_distance - kDistanceSlack);
-      p.steps = lasting(p);
+      p.steps = p.lasts();
       steps = std::min(steps, p.steps);
       forward = std::min(forward, p.lastsForward());
       backward = std::min(backward, p.lastsBackward());

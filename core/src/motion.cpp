@@ -194,9 +194,7 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
     --unknown_;
     last_ = mid;
     Certificate certificate;
-    // Each way only as far as the interval's end.
-    const Certificate cap{static_cast<double>(std::min(kCap, hi - mid)), static_cast<double>(std::min(kCap, mid - lo))};
-    free = ctx.certifiedValid(state(mid), object, scope, step_, cap, certificate);
+    free = ctx.certifiedValid(state(mid), object, scope, step_, std::min(kCap, std::max(mid - lo, hi - mid)), certificate);
     // What the certificate leaves of (lo, hi) on either side is walked next, coarse to fine with
     // every other interval.
     const int back = free ? reach(certificate.backward) : 0, ahead = free ? reach(certificate.forward) : 0;
@@ -209,14 +207,10 @@ bool BisectionWalk::checkNext(CollisionContext& ctx, const ObjectState& object, 
 }
 
 bool BisectionWalk::checkEnd(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool atB) {
-  // Only the way into the motion, and just past its middle: the certificates of both ends can
-  // then meet and leave no state between them (a lifted object's often do), and a longer cap
-  // makes this check dearer (more pairs to refine) for no fewer checks.
-  const double cap = n_ / 2 + 1;
+  // Capped at half the motion: the walk's first check, at the middle, covers the rest, and a
+  // longer cap makes this check dearer (more pairs to refine) for no fewer checks.
   Certificate certificate;
-  if (!ctx.certifiedValid(atB ? b_ : a_, object, scope, step_, atB ? Certificate{0.0, cap} : Certificate{cap, 0.0},
-                          certificate))
-    return false;
+  if (!ctx.certifiedValid(atB ? b_ : a_, object, scope, step_, std::max(1, n_ / 2), certificate)) return false;
   if (atB)
     certify(ctx, n_ - reach(certificate.backward), n_ - 1);
   else

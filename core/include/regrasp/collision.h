@@ -135,8 +135,7 @@ struct CollisionCounters {
   std::uint64_t certifiedStates = 0;  // motion states proven free by a certificate, not checked
 };
 
-/// How far a free state's certificate reaches along a motion, in steps of it, each way (or how
-/// far it is asked to reach: its caps).
+/// How far a free state's certificate reaches along a motion, in steps of it, each way.
 struct Certificate {
   double forward = 0.0, backward = 0.0;
 };
@@ -170,21 +169,15 @@ public:
   /// Only the pairs involving the object (object/robot, object/obstacles). One check.
   bool objectValid(const VectorX& q, const ObjectState& object);
   /// Validity under `scope`, with a certificate when q is free: every q + t * step with
-  /// -certificate.backward < t < certificate.forward (each in [0, its way's cap]) is free for the
-  /// same pairs. Each way it is the smallest over pairs of how many steps their gap lasts: gap /
-  /// (pair arms . |step|), or longer where the pair's local model (CollisionWorld::LocalMotion)
-  /// bounds its motion at q, overall or across an axis separating its boxes (there, a side moving
-  /// away lasts longer ahead than behind). Gaps come from world boxes and capsules, then, for the
-  /// pairs that would otherwise hold a way below its cap, from the separating axes of the
-  /// geometries' oriented bounds and (primitives other than two boxes) fcl::distance. A way capped
-  /// at 0 is not certified, and costs nothing. One check.
-  bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step,
-                      const Certificate& cap, Certificate& certificate);
-  /// The same, with one cap both ways.
+  /// -certificate.backward < t < certificate.forward (both in [0, cap]) is free for the same pairs.
+  /// Each way it is the smallest over pairs of how many steps their gap lasts: gap / (pair arms .
+  /// |step|), or longer where the pair's local model (CollisionWorld::LocalMotion) bounds its
+  /// motion at q, overall or across an axis separating its boxes (there, a side moving away lasts
+  /// longer ahead than behind). Gaps come from world boxes and capsules, then, for the pairs that
+  /// would otherwise hold it below `cap`, from the separating axes of the geometries' oriented
+  /// bounds and (primitives other than two boxes) fcl::distance. One check.
   bool certifiedValid(const VectorX& q, const ObjectState& object, CheckScope scope, const VectorX& step, double cap,
-                      Certificate& certificate) {
-    return certifiedValid(q, object, scope, step, Certificate{cap, cap}, certificate);
-  }
+                      Certificate& certificate);
 
   /// The link pairs among `pairs` whose geometries (scene link shapes included) touch at q,
   /// whatever the pair lists say: how `regrasp disable-pairs` tells which pairs can collide.
@@ -249,8 +242,7 @@ private:
       objectObjects_;
   std::vector<Eigen::AlignedBox3d> linkWorldBounds_, objectWorldBounds_;
   std::string lastCollision_;
-  double steps_ = 0.0;              // the longer way's cap; 0 when not certifying
-  bool ahead_ = false, behind_ = false;  // the ways certified (their caps > 0)
+  double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
   VectorX absStep_;                 // |dq| of one step while certifying
   VectorX shrinks_;                 // armRows . absStep_ while certifying
   bool local_ = false;              // the local model applies to this check
@@ -275,12 +267,8 @@ private:
     double lastsForward() const;    // steps along +step: the longer of gapLasts and forward
     double lastsBackward() const;   // likewise along -step
   };
-  /// Raises p's gap to its boxes' separation and sets how long that lasts each way certified.
+  /// Raises p's gap to its boxes' separation and sets how long that lasts each way.
   void separatingAxes(Pending& p);
-  /// p's bound over the ways certified: how the pending pairs are ordered.
-  double lasting(const Pending& p) const {
-    return !behind_ ? p.lastsForward() : !ahead_ ? p.lastsBackward() : p.lasts();
-  }
   std::vector<Pending> pending_;
   std::vector<double> bodyShrink_;  // per linkBody, for the pairs being checked
   std::vector<PairMotion> bodyMotion_;  // per linkBody, likewise
