@@ -106,6 +106,7 @@ const Column kStatColumns[] = {
     {"manipulation_paths", Column::Kind::Integer}, {"components", Column::Kind::Integer},
     {"iterations", Column::Kind::Integer},         {"regrasps", Column::Kind::Integer},
     {"segments", Column::Kind::Integer},           {"path_length", Column::Kind::Real},
+    {"smoothing_time_s", Column::Kind::Real},      {"smoothing_checks", Column::Kind::Integer},
 };
 
 // Planner outcomes as one enum for the OMPL log; "error" is an exception thrown by a run.

@@ -74,6 +74,9 @@ int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostrea
       << st.value("collision_checks", 0) << " collision checks, " << st.value("local_cgcp_paths", 0) << " CG∩CP paths, "
       << st.value("transit_transfer_paths", 0) << " transit/transfer paths, " << st.value("dynamic_updates", 0)
       << " dynamic updates (seed " << settings.seed << ", alpha " << settings.alpha << ")\n";
+  if (result.solved)
+    out << "  smoothing (re-grasp removal, shortcuts): " << st.value("smoothing_checks", 0) << " of the checks, "
+        << std::setprecision(2) << st.value("smoothing_time_s", 0.0) << " s\n";
   if (!result.solved) out << "  reason: " << result.reason << "\n";
   if (auto file = args.get("out")) {
     nlohmann::json j = toJson(*scene, result);

@@ -68,6 +68,8 @@ struct ManipulationPlanner::Impl {
   double cgcpTime = 0, connectionTime = 0;
   std::uint64_t transitTransferPaths = 0;
   std::uint64_t failedQueries = 0, failedQueryChecks = 0;  // where expansion time goes
+  std::uint64_t smoothingChecks = 0;                       // re-grasp removal and shortcuts
+  double smoothingTime = 0;
   int iterations = 0, consecutiveFailures = 0;
   int samplesForLastGuard = 1, samplesSinceGuard = 0;  // for the coverage estimate
   bool roadmapReady = false, anchorsReady = false;
@@ -938,8 +940,12 @@ struct ManipulationPlanner::Impl {
     // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of
     // the clock, so that a seed gives the same path on any machine; the time limit firing here
     // keeps what is smoothed so far (Stop aborts, at the validation below).
+    const std::uint64_t smoothingFrom = ctx.counters.checks;
+    const Stopwatch smoothingClock;
     removeRegrasps(segs, until);
     shortcutSegments(segs, until);
+    smoothingChecks += ctx.counters.checks - smoothingFrom;
+    smoothingTime += smoothingClock.seconds();
     result.path.segments = std::move(segs);
     result.solved = true;
     stage("validation");
@@ -980,6 +986,8 @@ struct ManipulationPlanner::Impl {
     j["static_roadmap_checks"] = connection.roadmapInfo().checks;
     j["failed_connection_queries"] = failedQueries;
     j["failed_connection_checks"] = failedQueryChecks;
+    j["smoothing_time_s"] = smoothingTime;
+    j["smoothing_checks"] = smoothingChecks;
     j["manipulation_nodes"] = graph.nodes().size();
     j["manipulation_paths"] = graph.edges().size();
     j["components"] = graph.componentCount();

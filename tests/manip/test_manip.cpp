@@ -89,7 +89,8 @@ TEST(ManipulationPlanner, SameSeedSameResult) {
   auto s = scene("wall");
   nlohmann::json ja = toJson(*s, a), jb = toJson(*s, b);
   for (auto* j : {&ja, &jb})
-    for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s", "static_roadmap_time_s"}) (*j)["stats"].erase(t);
+    for (const char* t : {"total_time_s", "cgcp_time_s", "connection_time_s", "static_roadmap_time_s", "smoothing_time_s"})
+      (*j)["stats"].erase(t);
   EXPECT_EQ(ja.dump(), jb.dump());
 }
 
@@ -251,6 +252,14 @@ TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
   }
   EXPECT_GE(r.path.regrasps(), 3);
   EXPECT_GE(inCage, 3) << "the bar was released inside the cage only " << inCage << " times";
+  // Smoothing tried to remove re-grasps (connection queries) and shortcut the motions: its share
+  // of the checks and the time is reported apart, part of the totals.
+  const auto smoothing = r.stats.at("smoothing_checks").get<std::uint64_t>();
+  EXPECT_GT(smoothing, 0u);
+  EXPECT_LT(smoothing, r.stats.at("collision_checks").get<std::uint64_t>() -
+                           r.stats.at("static_roadmap_checks").get<std::uint64_t>());
+  EXPECT_GT(r.stats.at("smoothing_time_s").get<double>(), 0.0);
+  EXPECT_LT(r.stats.at("smoothing_time_s").get<double>(), r.stats.at("total_time_s").get<double>());
 }
 
 TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
