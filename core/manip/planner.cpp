@@ -1038,6 +1038,8 @@ PlannerStats ManipulationPlanner::stats() const {
   s.cgcpTime = i.cgcpTime;
   s.connectionTime = i.connectionTime;
   s.collisionChecks = i.ctx.counters.checks;
+  s.smoothingChecks = i.smoothingChecks;
+  s.smoothingTime = i.smoothingTime;
   s.certifiedStates = i.ctx.counters.certifiedStates;
   s.localCgcpPaths = i.type1.pathsTested();
   s.transitTransferPaths = i.transitTransferPaths;

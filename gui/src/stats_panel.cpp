@@ -32,6 +32,9 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
   row("ttPaths", tr("Transit/transfer paths"), tr("Connection planner queries (Type2)"));
   row("updates", tr("Dynamic updates"), tr("Static roadmap edges relabelled for the object"));
   row("elapsed", tr("Elapsed"), tr("total · in CG∩CP · in transit/transfer"));
+  row("smoothing", tr("Smoothing"),
+      tr("Re-grasp removal and shortcuts after a Solve found the path: its collision checks and time, "
+         "part of the totals above (the paper's Table 1 has no such stage)"));
 
   nodes_ = new QLineSeries;
   nodes_->setName(tr("nodes"));
@@ -117,6 +120,9 @@ void StatsPanel::update(const PlannerStats& s, const std::vector<ExpansionEvent>
                                   .arg(s.totalTime, 0, 'f', 2)
                                   .arg(s.cgcpTime, 0, 'f', 2)
                                   .arg(s.connectionTime, 0, 'f', 2));
+  // Until a Solve has smoothed a path there is nothing to report: a dash, as before any update.
+  values_["smoothing"]->setText(s.smoothingTime > 0.0 ? tr("%1 checks · %2 s").arg(s.smoothingChecks).arg(s.smoothingTime, 0, 'f', 2)
+                                                      : QStringLiteral("–"));
   QList<QPointF> n, c;
   for (std::size_t i = static_cast<std::size_t>(std::max(0, first)); i < events.size(); ++i) {
     const auto& e = events[i];

@@ -333,6 +333,10 @@ private slots:
              QString::number(cli["stats"]["iterations"].get<int>()));
     QCOMPARE(w.statistics()->value(QStringLiteral("nodes")),
              QString::number(cli["stats"]["manipulation_nodes"].get<int>()));
+    QVERIFY2(w.statistics()->value(QStringLiteral("smoothing"))
+                 .startsWith(QString::number(studio.stats["smoothing_checks"].get<std::uint64_t>()) +
+                             QStringLiteral(" checks · ")),
+             qPrintable(w.statistics()->value(QStringLiteral("smoothing"))));
 
     // Export writes the same result file the CLI writes (solved or not).
     const QString exported = dir.filePath(QStringLiteral("studio.json"));

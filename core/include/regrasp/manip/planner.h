@@ -56,9 +56,9 @@ struct RoadmapSnapshot {
 
 /// Table-1 statistics (paper §7) plus counters the studio shows live.
 struct PlannerStats {
-  double totalTime = 0, cgcpTime = 0, connectionTime = 0;
+  double totalTime = 0, cgcpTime = 0, connectionTime = 0, smoothingTime = 0;
   std::uint64_t collisionChecks = 0, certifiedStates = 0, localCgcpPaths = 0, transitTransferPaths = 0,
-                dynamicUpdates = 0;
+                dynamicUpdates = 0, smoothingChecks = 0;
   int manipulationNodes = 0, manipulationPaths = 0, components = 0, iterations = 0;
   int consecutiveFailures = 0;
 };
