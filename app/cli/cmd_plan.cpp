@@ -77,7 +77,8 @@ int cmdPlan(const std::vector<std::string>& argv, std::ostream& out, std::ostrea
   if (result.solved)
     out << "  smoothing (re-grasp removal, shortcuts): " << st.value("smoothing_checks", 0) << " of the checks, "
         << std::setprecision(2) << st.value("smoothing_time_s", 0.0) << " s\n";
-  if (!result.solved) out << "  reason: " << result.reason << "\n";
+  else
+    out << "  reason: " << result.reason << "\n";
   if (auto file = args.get("out")) {
     nlohmann::json j = toJson(*scene, result);
     if (args.has("graph")) {

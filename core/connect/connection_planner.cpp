@@ -160,11 +160,12 @@ struct ConnectionPlanner::Impl {
         progressOf[e] = -1;
         culledOf[e] = -1;
       }
-      for (int v = roadmap.nodeCount(); v < vertexCount(); ++v) dirtyNodes.push_back(v);
-      for (int v : dirtyNodes) {
+      auto reset = [&](int v) {
         nodeLabel[v] = NodeLabel::Unknown;
         heuristicOf[v] = -1.0;
-      }
+      };
+      for (int v : dirtyNodes) reset(v);
+      for (int v = roadmap.nodeCount(); v < vertexCount(); ++v) reset(v);  // the query vertices
     }
     dirtyEdges.clear();
     dirtyNodes.clear();
