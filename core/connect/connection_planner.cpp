@@ -492,6 +492,13 @@ struct ConnectionPlanner::Impl {
                       fullEdgeValidity(*ctx, motion, query->object, settings.stepSize), rng, stop);
   }
 
+  /// Notes a query end as trapped when a failed RRT-Connect call rooted a tree there that never grew.
+  void trapped(const RrtConnectResult& r, bool atFrom, bool atTo) {
+    if (r.solved()) return;
+    if (atFrom && r.startTreeNodes == 1) result.fromTrapped = true;
+    if (atTo && r.goalTreeNodes == 1) result.toTrapped = true;
+  }
+
   /// The motion a -> b at the path validator's resolution (half the planning step; Full scope):
   /// states a step apart can straddle a finger grazing the object as the hand backs off it, so
   /// every piece of a returned path is re-checked there (issue 4: returned paths are valid at the
@@ -553,6 +560,7 @@ struct ConnectionPlanner::Impl {
         int j = i;  // the stretch covers edges [i, j)
         while (j < k && blocked(edges[j])) ++j;  // an edge into an invalid node is blocked too
         RrtConnectResult r = rrt(vertex(vertices[i]), vertex(vertices[j]), stop);
+        trapped(r, i == 0, j == k);
         if (r.solved() && fine(r.path)) {
           path.insert(path.end(), r.path.begin() + 1, r.path.end());
           ++repairs;
@@ -649,6 +657,7 @@ struct ConnectionPlanner::Impl {
     result.fallback = true;
     ++stats.fallbacks;
     RrtConnectResult r = rrt(from, to, stop);
+    trapped(r, true, true);
     if (r.solved() && !fine(r.path)) r.status = RrtConnectStatus::IterationLimit;  // no valid path found
     switch (r.status) {
       case RrtConnectStatus::Solved:

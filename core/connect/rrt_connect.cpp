@@ -95,10 +95,6 @@ RrtConnectResult rrtConnect(const RobotModel& model, const RrtConnectRequest& re
     throw std::invalid_argument("rrtConnect: start and goal need " + std::to_string(model.dof()) + " values");
   if (!(request.range > 0.0)) throw std::invalid_argument("rrtConnect: range must be positive");
   RrtConnectResult result;
-  auto stopped = [&] {
-    result.status = stop.terminated() ? RrtConnectStatus::Aborted : RrtConnectStatus::Timeout;
-    return result;
-  };
   if (!model.withinBounds(request.start) || !stateValid(request.start)) {
     result.status = RrtConnectStatus::InvalidStart;
     return result;
@@ -118,6 +114,14 @@ RrtConnectResult rrtConnect(const RobotModel& model, const RrtConnectRequest& re
   goalTree.add(request.goal, -1);
   Tree* a = &startTree;
   Tree* b = &goalTree;
+  auto end = [&](RrtConnectStatus status) {
+    result.status = status;
+    result.startTreeNodes = static_cast<int>(startTree.nodes.size());
+    result.goalTreeNodes = static_cast<int>(goalTree.nodes.size());
+    result.treeNodes = result.startTreeNodes + result.goalTreeNodes;
+    return result;
+  };
+  auto stopped = [&] { return end(stop.terminated() ? RrtConnectStatus::Aborted : RrtConnectStatus::Timeout); };
   for (int it = 0; it < request.maxIterations; ++it) {
     if (stop()) return stopped();
     result.iterations = it + 1;
@@ -139,16 +143,12 @@ RrtConnectResult rrtConnect(const RobotModel& model, const RrtConnectRequest& re
         fromA.insert(fromA.end(), fromB.begin(), fromB.end());  // ... root(b)
         if (a != &startTree) std::reverse(fromA.begin(), fromA.end());
         result.path = std::move(fromA);
-        result.status = RrtConnectStatus::Solved;
-        result.treeNodes = static_cast<int>(startTree.nodes.size() + goalTree.nodes.size());
-        return result;
+        return end(RrtConnectStatus::Solved);
       }
     }
     std::swap(a, b);
   }
-  result.treeNodes = static_cast<int>(startTree.nodes.size() + goalTree.nodes.size());
-  result.status = RrtConnectStatus::IterationLimit;
-  return result;
+  return end(RrtConnectStatus::IterationLimit);
 }
 
 }  // namespace regrasp

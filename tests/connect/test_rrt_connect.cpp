@@ -74,6 +74,33 @@ TEST_F(RrtDoor, GivesUpOnAClosedRoom) {
   EXPECT_TRUE(r.path.empty());
 }
 
+TEST_F(RrtDoor, ReportsATreeThatNeverLeftItsRoot) {
+  // The start is valid but isolated: every configuration within range of it is forbidden, so no
+  // extension from it is valid, while the goal's tree grows freely past x = 7.
+  const VectorX start = xy(2, 5);
+  auto free = [&](const VectorX& q) { return q == start || q[0] > 7.0; };
+  auto edge = [&](const VectorX& a, const VectorX& b) {
+    for (int i = 1; i < 20; ++i)
+      if (!free(scene->robot.interpolate(a, b, i / 20.0))) return false;
+    return true;
+  };
+  RrtConnectRequest request;
+  request.start = start;
+  request.goal = xy(8, 5);
+  request.maxIterations = 200;
+  request.range = 0.5;
+  std::mt19937_64 rng(3);
+  const RrtConnectResult trapped = rrtConnect(scene->robot, request, free, edge, rng, StopCondition());
+  EXPECT_EQ(trapped.status, RrtConnectStatus::IterationLimit);
+  EXPECT_EQ(trapped.startTreeNodes, 1);
+  EXPECT_GT(trapped.goalTreeNodes, 1);
+  EXPECT_EQ(trapped.treeNodes, trapped.startTreeNodes + trapped.goalTreeNodes);
+  // A closed room: both trees grow, neither is reported as stuck at its root.
+  const RrtConnectResult room = solve(xy(2, 5), xy(8.5, 8.5), ObjectState::absent(), 1, 300);
+  EXPECT_GT(room.startTreeNodes, 1);
+  EXPECT_GT(room.goalTreeNodes, 1);
+}
+
 TEST_F(RrtDoor, StopsWhenTerminated) {
   StopCondition stop;
   stop.terminate();

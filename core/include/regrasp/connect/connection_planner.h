@@ -48,6 +48,9 @@ struct ConnectionResult {
   int edgesCulled = 0;         // of those, settled free by swept bounds alone (no check)
   int searches = 0;            // A* searches over the labelled roadmap
   bool fallback = false;       // solved (or tried) by RRT-Connect from -> to directly
+  // A failed RRT-Connect call of this query rooted a tree at that end that never grew: no
+  // extension from it was valid (the manipulation planner's trapped_end_failures counts these).
+  bool fromTrapped = false, toTrapped = false;
   std::uint64_t checks = 0;    // collision checks of this query
   double seconds = 0.0;
   bool solved() const { return status == ConnectionStatus::Solved; }

@@ -31,6 +31,7 @@ struct RrtConnectResult {
   std::vector<VectorX> path;  // start ... goal, each consecutive pair passed EdgeValidity
   int iterations = 0;
   int treeNodes = 0;          // both trees together
+  int startTreeNodes = 0, goalTreeNodes = 0;  // each tree's, 1 when no extension from its root was valid
   bool solved() const { return status == RrtConnectStatus::Solved; }
 };
 
