@@ -76,6 +76,14 @@ struct ManipulationPlanner::Impl {
   bool validatorResolution = false;  // connection queries re-check their paths at the validator's step
   int replanned = 0;                  // route motions certify() planned again
   bool certifying = false;            // in certify(): its re-plans get kCertifyBudget query budgets
+  // Query ends (configuration and object state) that failed queries left trapped, and whether a
+  // query from them ever succeeded (settings.trappedEndFailures).
+  struct EndRecord {
+    int trapped = 0;
+    bool solved = false;
+  };
+  std::map<std::string, EndRecord> ends;
+  std::uint64_t skippedQueries = 0;
   std::vector<int> startAnchors, goalAnchors;
   std::map<int, Segment> anchorLinks;  // anchor node -> its motion from the start / to the goal
   std::string problem;                 // why start or goal is unusable, when it is
@@ -94,6 +102,14 @@ struct ManipulationPlanner::Impl {
   }
   ObjectState resting(int placement, const VectorX& params) const {
     return ObjectState::placed(scene->placements[placement].objectPose(params));
+  }
+  // A query end: the robot's configuration and the object's state, byte for byte (the same
+  // graph node or retreat gives the same key).
+  static std::string endKey(const VectorX& q, const ObjectState& object) {
+    std::string key(reinterpret_cast<const char*>(q.data()), sizeof(double) * static_cast<std::size_t>(q.size()));
+    key.push_back(static_cast<char>(object.kind));
+    key.append(reinterpret_cast<const char*>(object.pose.matrix().data()), sizeof(double) * 16);
+    return key;
   }
 
   // ---- Transit and transfer motions -----------------------------------------------------
@@ -127,6 +143,22 @@ struct ManipulationPlanner::Impl {
     if (straight(a, b, object)) return std::vector<VectorX>{a, b};
     if (local || stop()) return std::nullopt;
     ensureRoadmap();
+    // An end where RRT-Connect's tree could not leave its root in trappedEndFailures failed
+    // queries, none solved, sits in a pocket of the free space at RRT-Connect's range, and the
+    // queries from it that the expansion keeps drawing spend their budget growing the other tree
+    // (the Cage, seed 1: each of its 205 failed queries left one tree at its root, after 54-86
+    // failed extensions from it). The route's re-planning (certify) still tries them.
+    const bool trapLimit = settings.trappedEndFailures > 0;
+    const std::string fromKey = trapLimit ? endKey(a, object) : std::string(),
+                      toKey = trapLimit ? endKey(b, object) : std::string();
+    if (trapLimit && !certifying)
+      for (const std::string* key : {&fromKey, &toKey}) {
+        const auto it = ends.find(*key);
+        if (it != ends.end() && !it->second.solved && it->second.trapped >= settings.trappedEndFailures) {
+          ++skippedQueries;
+          return std::nullopt;
+        }
+      }
     const Stopwatch sw;
     ConnectionQuery q;
     q.from = a;
@@ -144,6 +176,15 @@ struct ManipulationPlanner::Impl {
     });
     ConnectionResult r = connection.plan(q, ctx, queryStop);
     connectionTime += sw.seconds();
+    if (trapLimit) {
+      EndRecord &from = ends[fromKey], &to = ends[toKey];
+      if (r.solved()) {
+        from.solved = to.solved = true;
+      } else {
+        from.trapped += r.fromTrapped;
+        to.trapped += r.toTrapped;
+      }
+    }
     if (!r.solved()) {
       ++failedQueries;
       failedQueryChecks += ctx.counters.checks - checksBefore;
@@ -986,6 +1027,7 @@ struct ManipulationPlanner::Impl {
     j["static_roadmap_checks"] = connection.roadmapInfo().checks;
     j["failed_connection_queries"] = failedQueries;
     j["failed_connection_checks"] = failedQueryChecks;
+    j["skipped_queries"] = skippedQueries;
     j["smoothing_time_s"] = smoothingTime;
     j["smoothing_checks"] = smoothingChecks;
     j["manipulation_nodes"] = graph.nodes().size();

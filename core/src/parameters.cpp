@@ -58,6 +58,12 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "certificate (most Type2 tests fail: this bounds what each failure costs)",
        [](const PlannerSettings& s) { return double(s.queryChecks); },
        [](PlannerSettings& s, double v) { s.queryChecks = int(v); }},
+      {"trapped_end_failures", K::Integer, 0, 1e6,
+       "failed transit/transfer queries trapped at one end (RRT-Connect's tree rooted there never grew) after "
+       "which, while no query from that end has succeeded, the expansion stops trying queries from it "
+       "(0 = no limit, as in the paper)",
+       [](const PlannerSettings& s) { return double(s.trappedEndFailures); },
+       [](PlannerSettings& s, double v) { s.trappedEndFailures = int(v); }},
   };
   return table;
 }

@@ -262,6 +262,29 @@ TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
   EXPECT_LT(r.stats.at("smoothing_time_s").get<double>(), r.stats.at("total_time_s").get<double>());
 }
 
+TEST(ManipulationPlanner, TrappedEndsAreNotTriedAgainWhileExpanding) {
+  // The Cage sets trapped_end_failures 3: the same seed without the limit plans every query the
+  // expansion draws, however often its end has left RRT-Connect's tree at its root before.
+  auto s = scene("cage");
+  ASSERT_EQ(s->planner.trappedEndFailures, 3);
+  auto solve = [&](int limit) {
+    PlannerSettings p = s->planner;
+    p.seed = 1;
+    p.timeLimit = 300;
+    p.trappedEndFailures = limit;
+    ManipulationPlanner planner(s, p);
+    return planner.solve(StopCondition());
+  };
+  const PlanResult limited = solve(3), unlimited = solve(0);
+  ASSERT_TRUE(limited.solved) << limited.reason;
+  ASSERT_TRUE(unlimited.solved) << unlimited.reason;
+  EXPECT_TRUE(PathValidator(s).validate(limited).valid);
+  EXPECT_EQ(unlimited.stats.at("skipped_queries").get<int>(), 0);
+  EXPECT_GT(limited.stats.at("skipped_queries").get<int>(), 0);
+  const auto checks = [](const PlanResult& r) { return r.stats.at("collision_checks").get<std::uint64_t>(); };
+  EXPECT_LT(checks(limited), checks(unlimited));
+}
+
 TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
   // Without Type1 (CG∩CP) expansions every component is joined by transit/transfer tests
   // alone: the paper's Figure 10 says it still works, at a higher cost.
