@@ -146,7 +146,7 @@ struct ManipulationPlanner::Impl {
     // An end where RRT-Connect's tree could not leave its root in trappedEndFailures failed
     // queries, none solved, sits in a pocket of the free space at RRT-Connect's range, and the
     // queries from it that the expansion keeps drawing spend their budget growing the other tree
-    // (the Cage, seed 1: each of its 205 failed queries left one tree at its root, after 54-86
+    // (the Cage, seed 1: each of its 205 failed queries left one tree at its root, after 54-140
     // failed extensions from it). The route's re-planning (certify) still tries them.
     const bool trapLimit = settings.trappedEndFailures > 0;
     const std::string fromKey = trapLimit ? endKey(a, object) : std::string(),
