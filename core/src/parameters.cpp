@@ -60,8 +60,8 @@ const std::vector<ParameterDecl>& plannerParameters() {
        [](PlannerSettings& s, double v) { s.queryChecks = int(v); }},
       {"trapped_end_failures", K::Integer, 0, 1e6,
        "failed transit/transfer queries trapped at one end (RRT-Connect's tree rooted there never grew) after "
-       "which, while no query from that end has succeeded, the expansion stops trying queries from it "
-       "(0 = no limit, as in the paper)",
+       "which, while no query from that end has succeeded, no query from it is planned again but the "
+       "route's re-planning (0 = no limit, as in the paper)",
        [](const PlannerSettings& s) { return double(s.trappedEndFailures); },
        [](PlannerSettings& s, double v) { s.trappedEndFailures = int(v); }},
   };

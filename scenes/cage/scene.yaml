@@ -78,5 +78,5 @@ planner:
   # Most Type2 tests between components fail; each failure may spend this many checks.
   query_checks: 5000
   # A query end whose RRT-Connect tree never left its root in three failed queries, and never
-  # solved one, is not tried again while expanding (docs/architecture.md, "Trapped ends").
+  # solved one, is not tried again but by the route's re-planning (docs/architecture.md, "Trapped ends").
   trapped_end_failures: 3
