@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "planner_options.h"
 #include "regrasp/connect/connection_planner.h"
 #include "regrasp/connect/query_sampler.h"
 #include "regrasp/connect/validity.h"
@@ -231,20 +232,6 @@ Run solveOmpl(const Scene& scene, const ConnectionQuery& q, CollisionContext& ct
 }
 #endif
 
-PlannerSettings settingsFrom(const Args& args, const Scene& scene) {
-  PlannerSettings settings = scene.planner;
-  for (const ParameterDecl& d : plannerParameters()) {
-    const auto v = args.getDouble(d.name);
-    if (!v) continue;
-    try {
-      setParameter(settings, d, *v);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("option --") + e.what());
-    }
-  }
-  return settings;
-}
-
 void printRow(std::ostream& out, const Summary& s) {
   char line[160];
   std::snprintf(line, sizeof(line), "%-18s %4d/%-4zu %9.4f %10.4f %13.4f %12.0f\n", s.name.c_str(), s.solved(),
@@ -255,8 +242,8 @@ void printRow(std::ostream& out, const Summary& s) {
 }  // namespace
 
 int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
-  std::vector<std::string> valued{"queries", "out", "budget", "cache"};
-  for (const ParameterDecl& d : plannerParameters()) valued.push_back(d.name);
+  std::vector<std::string> valued = plannerFlags();
+  valued.insert(valued.end(), {"queries", "out", "budget", "cache"});
   Args args(argv, valued, {"no-ompl", "per-query"});
   if (args.positional().size() != 1) throw UsageError("expected one scene file");
   const long long nQueries = args.getInt("queries").value_or(50);
@@ -264,7 +251,8 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
   const double budget = args.getDouble("budget").value_or(10.0);
   if (!(budget > 0.0)) throw UsageError("option --budget must be positive (seconds per query and planner)");
   auto scene = loadScene(args.positional()[0]);
-  const PlannerSettings settings = settingsFrom(args, *scene);
+  PlannerSettings settings = scene->planner;
+  applyPlannerFlags(args, settings);
   const std::uint64_t seed = settings.seed;
   const CollisionWorld world(scene);
   CollisionContext ctx(world), checker(world);  // `checker` re-validates, outside the counts

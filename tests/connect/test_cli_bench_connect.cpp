@@ -54,7 +54,7 @@ TEST(CliBenchConnect, BadInputExitsTwo) {
   EXPECT_EQ(runCli({"bench-connect", scene, "--queries", "0"}, nullptr, &err), 2);
   EXPECT_NE(err.find("--queries"), std::string::npos);
   EXPECT_EQ(runCli({"bench-connect", scene, "--budget", "-1"}, nullptr, &err), 2);
-  EXPECT_EQ(runCli({"bench-connect", scene, "--step_size", "7"}, nullptr, &err), 2);
+  EXPECT_EQ(runCli({"bench-connect", scene, "--step-size", "7"}, nullptr, &err), 2);
 }
 
 }  // namespace
