@@ -31,11 +31,14 @@ namespace {
 // equally cheap routes the shorter wins). A query edge (a new motion) needs full checks; a
 // roadmap edge needs object checks only (measured on the Cage: 0.79 us placed, 1.46 us held,
 // against 2.3 and 3.4 us for a full check), or none when its swept boxes miss a resting object.
-// A blocked edge is priced as an RRT-Connect repair: kBlockedFactor full checks per state plus
+// An edge of a lazy roadmap whose robot states no query has checked yet also costs a robot-only
+// check per state (the full check's 2.3 us less the object's 0.79). A blocked edge is priced
+// as an RRT-Connect repair: kBlockedFactor full checks per state plus
 // kRepairChecks, so the search tries detours it has not refuted before it repairs.
 constexpr double kTraversal = 0.5;
 constexpr double kPricePlaced = 0.35;
 constexpr double kPriceHeld = 0.45;
+constexpr double kPriceRobot = 0.65;
 constexpr double kBlockedFactor = 3.0;
 constexpr double kRepairChecks = 300.0;
 
@@ -239,6 +242,10 @@ struct ConnectionPlanner::Impl {
   }
   /// Roadmap edge e in a transfer query: checked at the carrying resolution.
   bool carrying(int e) const { return !isQueryEdge(e) && query->object.kind == ObjectState::Kind::Grasped; }
+  /// Roadmap edge e of a lazy roadmap whose robot states this query would have to check first.
+  bool robotUnknown(int e) const {
+    return !isQueryEdge(e) && !carrying(e) && roadmap.edge(e).transit == StaticRoadmap::Label::Unknown;
+  }
   /// Price of checking one more state of unknown edge e (0 when no check will be needed).
   double price(int e) {
     if (isQueryEdge(e)) return 1.0;
@@ -251,9 +258,12 @@ struct ConnectionPlanner::Impl {
   }
   double cost(int e) {
     const EdgeLabel l = edgeLabel[e];
-    if (l == EdgeLabel::Unrepairable) return std::numeric_limits<double>::infinity();
+    // Unrepairable, or robot-invalid (an edge a lazy roadmap has found the robot alone collides
+    // along is no edge at all, as an eager roadmap would not have it).
+    if (l == EdgeLabel::Unrepairable || (!isQueryEdge(e) && roadmap.edge(e).transit == StaticRoadmap::Label::Invalid))
+      return std::numeric_limits<double>::infinity();
     const double n = steps(e);
-    if (blocked(e) || (carrying(e) && roadmap.edge(e).carry == StaticRoadmap::Carry::Invalid))
+    if (blocked(e) || (carrying(e) && roadmap.edge(e).carry == StaticRoadmap::Label::Invalid))
       return kBlockedFactor * n + kRepairChecks;
     if (l == EdgeLabel::Free) return kTraversal * n;
     double left = n;  // states still to check, at the planning step
@@ -261,7 +271,7 @@ struct ConnectionPlanner::Impl {
       const BisectionWalk& walk = progress[progressOf[e]].walk;
       left = n * walk.unknown() / std::max(1.0, walk.steps() - 1.0);
     }
-    return kTraversal * n + price(e) * left;
+    return kTraversal * n + price(e) * left + (robotUnknown(e) ? kPriceRobot * n : 0.0);
   }
   /// Admissible A* heuristic: kTraversal per state of the fewest states any path to the goal
   /// can have (displacement bounds obey the triangle inequality). Cached per query.
@@ -338,8 +348,10 @@ struct ConnectionPlanner::Impl {
     return false;
   }
 
-  /// Roadmap edge e's swept boxes miss the resting object (cached per query).
+  /// Roadmap edge e's swept boxes miss the resting object (cached per query); false while a
+  /// lazy roadmap has not swept the edge yet.
   bool culled(int e) {
+    if (roadmap.edge(e).transit != StaticRoadmap::Label::Valid) return false;
     signed char& c = culledOf[e];
     if (c < 0) {
       dirtyEdges.push_back(e);
@@ -399,15 +411,22 @@ struct ConnectionPlanner::Impl {
     const ObjectState& object = query->object;
     CheckScope scope = CheckScope::Full;  // a query edge is a new motion: robot and object
     if (!isQueryEdge(e)) {
+      if (robotUnknown(e)) {
+        const std::uint64_t checks0 = ctx->counters.checks;
+        const bool valid = settleTransit(roadmap, e, *ctx, motion, settings.stepSize);
+        ++stats.lazyEdges;
+        stats.lazyEdgeChecks += ctx->counters.checks - checks0;
+        if (!valid) return settle(e, false);
+      }
       if (object.kind == ObjectState::Kind::Absent) return settle(e, true);
-      const StaticRoadmap::Carry carry = roadmap.edge(e).carry;
-      if (carrying(e) && carry == StaticRoadmap::Carry::Invalid) return settle(e, false);
+      const StaticRoadmap::Label carry = roadmap.edge(e).carry;
+      if (carrying(e) && carry == StaticRoadmap::Label::Invalid) return settle(e, false);
       if (cullByBoxes && culled(e)) {
         ++result.edgesCulled;
         return settle(e, true);
       }
       // Carrying states of an edge no transfer has checked yet: the robot's pairs too.
-      scope = carrying(e) && carry == StaticRoadmap::Carry::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
+      scope = carrying(e) && carry == StaticRoadmap::Label::Unknown ? CheckScope::Full : CheckScope::ObjectOnly;
     }
     // A roadmap edge keeps the states of its kind whatever the grasp (the farthest grasp's when
     // carrying), so that its carry label, set by one transfer, holds for the states of the next.
@@ -441,12 +460,12 @@ struct ConnectionPlanner::Impl {
       if (!free) {
         // Blocked by the object, or by the robot alone (then for every later transfer too).
         if (settlesCarry && !ctx->robotValid(p.walk.state(p.walk.lastChecked())))
-          roadmap.setCarry(e, StaticRoadmap::Carry::Invalid);
+          roadmap.setCarry(e, StaticRoadmap::Label::Invalid);
         return settle(e, false);
       }
     }
     if (p.walk.unknown() == 0) {
-      if (settlesCarry) roadmap.setCarry(e, StaticRoadmap::Carry::Valid);
+      if (settlesCarry) roadmap.setCarry(e, StaticRoadmap::Label::Valid);
       settle(e, true);
     }
   }
@@ -682,6 +701,7 @@ struct ConnectionPlanner::Impl {
     options.connectIterations = settings.staticRoadmapConnect;
     options.connectRange = settings.rrtRange;
     options.step = settings.stepSize;
+    options.lazy = settings.staticRoadmapLazy;
     const Scene& scene = world.scene();
     const std::uint64_t key = staticRoadmapKey(scene, options, metric, seed);
     info = StaticRoadmapInfo{};

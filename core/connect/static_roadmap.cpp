@@ -36,7 +36,7 @@ int StaticRoadmap::findEdge(int a, int b) const {
   return -1;
 }
 
-int StaticRoadmap::addEdge(int a, int b, Carry carry, const std::vector<Eigen::AlignedBox3d>& sweep) {
+int StaticRoadmap::addEdge(int a, int b, const std::vector<Eigen::AlignedBox3d>& sweep, Label transit, Label carry) {
   if (a < 0 || b < 0 || a >= nodeCount() || b >= nodeCount() || a == b)
     throw std::invalid_argument("StaticRoadmap::addEdge: bad node pair " + std::to_string(a) + "-" + std::to_string(b));
   if (static_cast<int>(sweep.size()) != bodies_)
@@ -44,11 +44,19 @@ int StaticRoadmap::addEdge(int a, int b, Carry carry, const std::vector<Eigen::A
                                 std::to_string(bodies_) + " bodies");
   if (int e = findEdge(a, b); e >= 0) return e;
   const int e = edgeCount();
-  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b]), carry});
+  edges_.push_back({a, b, metric().distance(nodes_[a], nodes_[b]), transit, carry});
   adjacency_[a].emplace_back(b, e);
   adjacency_[b].emplace_back(a, e);
   edgeSweeps_.insert(edgeSweeps_.end(), sweep.begin(), sweep.end());
   return e;
+}
+
+void StaticRoadmap::setTransit(int e, Label transit, const std::vector<Eigen::AlignedBox3d>& sweep) {
+  if (static_cast<int>(sweep.size()) != bodies_)
+    throw std::invalid_argument("StaticRoadmap::setTransit: " + std::to_string(sweep.size()) + " boxes for " +
+                                std::to_string(bodies_) + " bodies");
+  edges_[e].transit = transit;
+  std::copy(sweep.begin(), sweep.end(), edgeSweeps_.begin() + std::ptrdiff_t(e) * bodies_);
 }
 
 void StaticRoadmap::updateComponents() const {
@@ -80,7 +88,7 @@ int StaticRoadmap::componentCount() const {
 }
 
 namespace {
-constexpr char kMagic[8] = {'R', 'G', 'S', 'R', 'M', 'A', 'P', '2'};
+constexpr char kMagic[8] = {'R', 'G', 'S', 'R', 'M', 'A', 'P', '3'};
 
 template <typename T>
 void put(std::ofstream& os, const T& v) {
@@ -123,6 +131,7 @@ void StaticRoadmap::save(const std::string& file, std::uint64_t key) const {
     for (int k = 0; k < m; ++k) {
       put(os, static_cast<std::int32_t>(edges_[k].a));
       put(os, static_cast<std::int32_t>(edges_[k].b));
+      put(os, static_cast<std::uint8_t>(edges_[k].transit));
       put(os, static_cast<std::uint8_t>(edges_[k].carry));
       for (int i = 0; i < bodies; ++i) putBox(os, edgeSweep(k)[i]);
     }
@@ -155,12 +164,13 @@ std::optional<StaticRoadmap> StaticRoadmap::load(const std::string& file, std::u
   }
   for (int k = 0; k < m; ++k) {
     std::int32_t a = 0, b = 0;
-    std::uint8_t carry = 0;
-    if (!get(is, a) || !get(is, b) || !get(is, carry) || carry > 2 || a < 0 || b < 0 || a >= n || b >= n || a == b)
+    std::uint8_t transit = 0, carry = 0;
+    if (!get(is, a) || !get(is, b) || !get(is, transit) || !get(is, carry) || transit > 2 || carry > 2 || a < 0 ||
+        b < 0 || a >= n || b >= n || a == b)
       return std::nullopt;
     for (auto& box : boxes)
       if (!getBox(is, box)) return std::nullopt;
-    roadmap.addEdge(a, b, static_cast<Carry>(carry), boxes);
+    roadmap.addEdge(a, b, boxes, static_cast<Label>(transit), static_cast<Label>(carry));
   }
   roadmap.index_.rebuild();
   return roadmap;
@@ -237,7 +247,7 @@ void addPath(CollisionContext& ctx, const MotionMetric& motion, const StaticRoad
     const VectorX &qa = roadmap.node(prev), &qb = roadmap.node(next);
     for (int b = 0; b < bodies; ++b) sweep[b] = roadmap.nodeBoxes(prev)[b].merged(roadmap.nodeBoxes(next)[b]);
     robotStates(ctx, qa, qb, motion.steps(qa, qb, options.step, false), sweep);
-    roadmap.addEdge(prev, next, StaticRoadmap::Carry::Unknown, sweep);
+    roadmap.addEdge(prev, next, sweep);
     prev = next;
   }
 }
@@ -308,22 +318,40 @@ StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& moti
   }
   std::unordered_set<long long> tested;  // a rejected pair is not tried again from its other end
   const long long n = roadmap.nodeCount();
-  std::vector<Eigen::AlignedBox3d> sweep(bodies);
+  std::vector<Eigen::AlignedBox3d> sweep(bodies), unknown(bodies);  // unknown: empty boxes
   for (int i = 0; i < roadmap.nodeCount(); ++i) {
     for (const auto& [d, j] : roadmap.index().kNearest(roadmap.node(i), options.neighbours + 1)) {
       if (stop()) return roadmap;
       if (j == i) continue;
       const long long pair = std::min(i, j) * n + std::max(i, j);
       if (!tested.insert(pair).second) continue;
+      if (options.lazy) {
+        roadmap.addEdge(i, j, unknown, StaticRoadmap::Label::Unknown);
+        continue;
+      }
       const VectorX &qa = roadmap.node(i), &qb = roadmap.node(j);
       for (int k = 0; k < bodies; ++k) sweep[k] = roadmap.nodeBoxes(i)[k].merged(roadmap.nodeBoxes(j)[k]);
       const int nTransit = motion.steps(qa, qb, options.step, false);
       if (!robotStates(ctx, qa, qb, nTransit, sweep)) continue;
-      roadmap.addEdge(i, j, StaticRoadmap::Carry::Unknown, sweep);
+      roadmap.addEdge(i, j, sweep);
     }
   }
-  if (options.connectIterations > 0) connectComponents(ctx, motion, options, roadmap, rng, stop);
+  // A lazy roadmap's components are what its unchecked edges would join, so it has nothing to join.
+  if (options.connectIterations > 0 && !options.lazy) connectComponents(ctx, motion, options, roadmap, rng, stop);
   return roadmap;
+}
+
+bool settleTransit(StaticRoadmap& roadmap, int e, CollisionContext& ctx, const MotionMetric& motion, double step) {
+  const StaticRoadmap::Edge& edge = roadmap.edge(e);
+  if (edge.transit != StaticRoadmap::Label::Unknown) return edge.transit == StaticRoadmap::Label::Valid;
+  const VectorX &qa = roadmap.node(edge.a), &qb = roadmap.node(edge.b);
+  std::vector<Eigen::AlignedBox3d> sweep(roadmap.bodies());
+  for (int k = 0; k < roadmap.bodies(); ++k) sweep[k] = roadmap.nodeBoxes(edge.a)[k].merged(roadmap.nodeBoxes(edge.b)[k]);
+  const bool valid = robotStates(ctx, qa, qb, motion.steps(qa, qb, step, false), sweep);
+  // An invalid edge keeps no sweep: nothing reads it, as no query may use the edge.
+  roadmap.setTransit(e, valid ? StaticRoadmap::Label::Valid : StaticRoadmap::Label::Invalid,
+                     valid ? sweep : std::vector<Eigen::AlignedBox3d>(roadmap.bodies()));
+  return valid;
 }
 
 namespace {
@@ -369,7 +397,7 @@ struct Hasher {
 std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& options, const JointMetric& metric,
                                std::uint64_t seed) {
   Hasher h;
-  h.text("regrasp static roadmap v4");
+  h.text("regrasp static roadmap v5");
   const RobotModel& robot = scene.robot;
   for (const Variable& v : robot.variables()) {
     h.text(v.name);
@@ -407,6 +435,7 @@ std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& o
   h.value(options.maxSamplesPerNode);
   h.value(options.connectIterations);
   h.value(options.connectRange);
+  h.value(options.lazy);
   h.vec(metric.weights());
   h.value(seed);
   return h.h;

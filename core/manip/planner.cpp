@@ -1025,6 +1025,8 @@ struct ManipulationPlanner::Impl {
     j["dynamic_updates"] = cs.dynamicUpdates;
     j["static_roadmap_time_s"] = connection.roadmapInfo().seconds;
     j["static_roadmap_checks"] = connection.roadmapInfo().checks;
+    j["static_roadmap_lazy_edges"] = cs.lazyEdges;
+    j["static_roadmap_lazy_checks"] = cs.lazyEdgeChecks;
     j["failed_connection_queries"] = failedQueries;
     j["failed_connection_checks"] = failedQueryChecks;
     j["skipped_queries"] = skippedQueries;

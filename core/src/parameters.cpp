@@ -35,6 +35,12 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "RRT-Connect iterations per attempt to join a static-roadmap component to the largest one (0 = none)",
        [](const PlannerSettings& s) { return double(s.staticRoadmapConnect); },
        [](PlannerSettings& s, double v) { s.staticRoadmapConnect = int(v); }},
+      {"static_roadmap_lazy", K::Integer, 0, 1,
+       "1: static-roadmap edges are checked for the robot when a query first needs them, not when the roadmap is "
+       "built (Lazy PRM; its components are unknown, so static_roadmap_connect does not apply; 0 = all checked at "
+       "build)",
+       [](const PlannerSettings& s) { return double(s.staticRoadmapLazy); },
+       [](PlannerSettings& s, double v) { s.staticRoadmapLazy = v != 0.0; }},
       {"rrt_range", K::Real, 1e-3, 10.0, "RRT-Connect extension step (rad, joint space)",
        [](const PlannerSettings& s) { return s.rrtRange; }, [](PlannerSettings& s, double v) { s.rrtRange = v; }},
       {"ik_restarts", K::Integer, 0, 1e5, "random IK restarts per closed-chain (CG∩CP) sample",

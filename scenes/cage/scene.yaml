@@ -80,3 +80,7 @@ planner:
   # A query end whose RRT-Connect tree never left its root in three failed queries, and never
   # solved one, is not tried again but by the route's re-planning (docs/architecture.md, "Trapped ends").
   trapped_end_failures: 3
+  # Its queries settle a few dozen of the static roadmap's ~1,800 edges at most (seed 1: 7), so
+  # they are checked when first needed, not all at build time (docs/architecture.md, "Lazy static
+  # roadmap"): seeds 1-100, median 41,102 checks against 51,680.5.
+  static_roadmap_lazy: 1

@@ -122,3 +122,6 @@ planner:
   # Most Type2 tests between components fail; each failure may spend this many checks
   # (seeds 1-5: median 2.4 s against 4.2 s with the default 50000).
   query_checks: 15000
+  # Its queries use few of the static roadmap's edges: checked when first needed (docs/architecture.md,
+  # "Lazy static roadmap"): seeds 1-20, median 91,412 checks against 114,434.
+  static_roadmap_lazy: 1

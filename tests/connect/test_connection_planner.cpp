@@ -226,6 +226,7 @@ TEST_F(PlannerDoor, CacheRoundTripAndKey) {
   for (int e = 0; e < a.roadmap().edgeCount(); ++e) {
     EXPECT_EQ(a.roadmap().edge(e).a, b.roadmap().edge(e).a);
     EXPECT_EQ(a.roadmap().edge(e).b, b.roadmap().edge(e).b);
+    EXPECT_EQ(a.roadmap().edge(e).transit, b.roadmap().edge(e).transit);
     EXPECT_EQ(a.roadmap().edge(e).carry, b.roadmap().edge(e).carry);
     for (int k = 0; k < a.roadmap().bodies(); ++k) EXPECT_TRUE(a.roadmap().edgeSweep(e)[k].isApprox(b.roadmap().edgeSweep(e)[k], 0.0));
   }
@@ -300,6 +301,82 @@ TEST_F(PlannerDoor, ComponentConnectionJoinsTheSidesOfTheDoorOnly) {
         << "edge " << e;
 }
 
+TEST_F(PlannerDoor, LazyRoadmapSettlesEachEdgeAsTheEagerBuildChecksIt) {
+  // Same nodes (same draws); a lazy edge settles valid exactly when the eager build kept it, with
+  // the same swept boxes, and the lazy build checks the nodes alone.
+  StaticRoadmapOptions o;
+  o.nodes = scene->planner.staticRoadmapNodes;
+  o.neighbours = scene->planner.staticRoadmapNeighbors;
+  o.step = scene->planner.stepSize;
+  const JointMetric& metric = planner->roadmap().metric();
+  std::mt19937_64 rngEager(9), rngLazy(9);
+  std::uint64_t checks0 = ctx->counters.checks;
+  const StaticRoadmap eager = buildStaticRoadmap(*ctx, planner->motionMetric(), metric, o, rngEager, StopCondition());
+  const std::uint64_t eagerChecks = ctx->counters.checks - checks0;
+  o.lazy = true;
+  checks0 = ctx->counters.checks;
+  StaticRoadmap lazy = buildStaticRoadmap(*ctx, planner->motionMetric(), metric, o, rngLazy, StopCondition());
+  const std::uint64_t lazyChecks = ctx->counters.checks - checks0;
+  ASSERT_EQ(lazy.nodeCount(), eager.nodeCount());
+  for (int i = 0; i < eager.nodeCount(); ++i) ASSERT_EQ(lazy.node(i), eager.node(i));
+  EXPECT_LT(lazyChecks, eagerChecks / 4);
+  EXPECT_GE(lazyChecks, static_cast<std::uint64_t>(lazy.nodeCount()));  // one check per node at least
+  int invalid = 0;
+  for (int e = 0; e < lazy.edgeCount(); ++e) {
+    const StaticRoadmap::Edge edge = lazy.edge(e);
+    ASSERT_EQ(edge.transit, StaticRoadmap::Label::Unknown) << "edge " << e;
+    const int kept = eager.findEdge(edge.a, edge.b);
+    const bool valid = settleTransit(lazy, e, *ctx, planner->motionMetric(), o.step);
+    ASSERT_EQ(valid, kept >= 0) << "edge " << edge.a << "-" << edge.b;
+    EXPECT_EQ(lazy.edge(e).transit, valid ? StaticRoadmap::Label::Valid : StaticRoadmap::Label::Invalid);
+    if (!valid) {
+      ++invalid;
+      continue;
+    }
+    for (int k = 0; k < lazy.bodies(); ++k)
+      ASSERT_TRUE(lazy.edgeSweep(e)[k].isApprox(eager.edgeSweep(kept)[k], 0.0)) << "edge " << e << " body " << k;
+  }
+  EXPECT_EQ(lazy.edgeCount() - invalid, eager.edgeCount());
+  EXPECT_GT(invalid, 0) << "the walls refute no edge: the test shows nothing";
+  // Settled once: asking again checks nothing.
+  checks0 = ctx->counters.checks;
+  for (int e = 0; e < lazy.edgeCount(); ++e) settleTransit(lazy, e, *ctx, planner->motionMetric(), o.step);
+  EXPECT_EQ(ctx->counters.checks, checks0);
+}
+
+TEST_F(PlannerDoor, LazyRoadmapQueriesCheckTheEdgesTheyUse) {
+  PlannerSettings settings = scene->planner;
+  settings.staticRoadmapLazy = true;
+  ConnectionPlanner lazy(*world, settings, 11);
+  lazy.buildStaticRoadmap(*ctx, StopCondition());
+  EXPECT_LT(lazy.roadmapInfo().checks, planner->roadmapInfo().checks / 4);
+  // Through the door, the box out of the way; then the robot alone, and a box in the door
+  // (repaired): each answer valid, and the roadmap edges checked far fewer than it has.
+  const std::vector<std::pair<VectorX, VectorX>> ends{{xy(2, 5), xy(8, 4)}, {xy(2, 2), xy(8, 2)}, {xy(2, 5), xy(8, 5)}};
+  const std::vector<ObjectState> objects{boxAt(1.0, 1.0), ObjectState::absent(), boxAt(5.0, 4.85)};
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    ConnectionQuery q;
+    q.from = ends[i].first;
+    q.to = ends[i].second;
+    q.object = objects[i];
+    q.budgetSeconds = 30.0;
+    q.rrtIterations = 5000;
+    const ConnectionResult r = lazy.plan(q, *ctx, StopCondition());
+    ASSERT_TRUE(r.solved()) << "query " << i;
+    std::string why;
+    EXPECT_TRUE(pathValid(*ctx, lazy.motionMetric(), r.path, q.object, kValidationResolution * settings.stepSize, &why))
+        << "query " << i << ": " << why;
+    EXPECT_GT(r.path.size(), 2u) << "query " << i << " did not go through the roadmap";
+  }
+  const ConnectionStats& cs = lazy.stats();
+  EXPECT_GT(cs.lazyEdges, 0u);
+  EXPECT_GT(cs.lazyEdgeChecks, 0u);
+  int unknown = 0;
+  for (int e = 0; e < lazy.roadmap().edgeCount(); ++e) unknown += lazy.roadmap().edge(e).transit == StaticRoadmap::Label::Unknown;
+  EXPECT_EQ(static_cast<std::uint64_t>(lazy.roadmap().edgeCount() - unknown), cs.lazyEdges);
+  EXPECT_LT(cs.lazyEdges, static_cast<std::uint64_t>(lazy.roadmap().edgeCount() / 4));
+}
+
 TEST(CacheFile, CorruptOrForeignFilesAreIgnored) {
   const auto scene = loadScene(testing::connectData("planar_door.yaml"));
   const JointMetric metric(scene->robot);
@@ -314,12 +391,13 @@ TEST(CacheFile, CorruptOrForeignFilesAreIgnored) {
   StaticRoadmap rm(metric);
   rm.addNode(xy(1, 1));
   rm.addNode(xy(2, 2));
-  rm.addEdge(0, 1);
+  rm.addEdge(0, 1, {}, StaticRoadmap::Label::Unknown);
   rm.save(file, 77);
   EXPECT_FALSE(StaticRoadmap::load(file, 78, metric, 0).has_value());
   auto back = StaticRoadmap::load(file, 77, metric, 0);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->edgeCount(), 1);
+  EXPECT_EQ(back->edge(0).transit, StaticRoadmap::Label::Unknown);  // a lazy roadmap's edge stays unchecked
   EXPECT_EQ(back->componentCount(), 1);
   std::filesystem::remove(file);
 }
@@ -369,7 +447,12 @@ TEST_F(Cage, AQueryIsAnsweredAsOnAFreshPlanner) {
   // roadmap's edges): answered in the opposite order by a second planner, transit queries (which
   // leave nothing in the roadmap, unlike a transfer's carry labels) give the same paths for the
   // same checks, the ones labelled on the roadmap too. Without escapes, so that the roadmap is
-  // searched.
+  // searched. An eager roadmap: a lazy one keeps the robot labels transit queries settle.
+  PlannerSettings eager = scene->planner;
+  eager.staticRoadmapLazy = false;
+  ConnectionPlanner first(*world, eager, 5), other(*world, eager, 5);
+  first.buildStaticRoadmap(*ctx, StopCondition());
+  other.buildStaticRoadmap(*ctx, StopCondition());
   ConnectionQuerySampler sampler(*world, scene->planner, 31);
   std::vector<ConnectionQuery> queries;
   for (int i = 0; i < 80 && queries.size() < 24; ++i) {
@@ -379,10 +462,8 @@ TEST_F(Cage, AQueryIsAnsweredAsOnAFreshPlanner) {
     }
   }
   ASSERT_GE(queries.size(), 16u);
-  ConnectionPlanner other(*world, scene->planner, 5);
-  other.buildStaticRoadmap(*ctx, StopCondition());
   std::vector<ConnectionResult> forward, backward(queries.size());
-  for (const ConnectionQuery& q : queries) forward.push_back(planner->plan(q, *ctx, StopCondition()));
+  for (const ConnectionQuery& q : queries) forward.push_back(first.plan(q, *ctx, StopCondition()));
   for (std::size_t i = queries.size(); i-- > 0;) backward[i] = other.plan(queries[i], *ctx, StopCondition());
   int compared = 0, onRoadmap = 0;
   for (std::size_t i = 0; i < queries.size(); ++i) {

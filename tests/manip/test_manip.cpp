@@ -262,6 +262,33 @@ TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
   EXPECT_LT(r.stats.at("smoothing_time_s").get<double>(), r.stats.at("total_time_s").get<double>());
 }
 
+TEST(ManipulationPlanner, LazyStaticRoadmapChecksTheEdgesItsQueriesUse) {
+  // The Cage sets static_roadmap_lazy 1: the same seed with an eager roadmap checks all its edges
+  // at build time, where the lazy one checks the nodes and then the few edges queries reach.
+  auto s = scene("cage");
+  ASSERT_TRUE(s->planner.staticRoadmapLazy);
+  auto solve = [&](bool lazy) {
+    PlannerSettings p = s->planner;
+    p.seed = 1;
+    p.timeLimit = 300;
+    p.staticRoadmapLazy = lazy;
+    ManipulationPlanner planner(s, p);
+    return planner.solve(StopCondition());
+  };
+  const PlanResult lazy = solve(true), eager = solve(false);
+  PathValidator v(s);
+  for (const PlanResult* r : {&lazy, &eager}) {
+    ASSERT_TRUE(r->solved) << r->status << ": " << r->reason;
+    EXPECT_TRUE(v.validate(*r).valid);
+  }
+  auto stat = [](const PlanResult& r, const char* key) { return r.stats.at(key).get<std::uint64_t>(); };
+  EXPECT_LT(stat(lazy, "static_roadmap_checks") * 10, stat(eager, "static_roadmap_checks"));
+  EXPECT_GT(stat(lazy, "static_roadmap_lazy_edges"), 0u);
+  EXPECT_GT(stat(lazy, "static_roadmap_lazy_checks"), 0u);
+  EXPECT_EQ(stat(eager, "static_roadmap_lazy_edges"), 0u);
+  EXPECT_LT(stat(lazy, "collision_checks"), stat(eager, "collision_checks"));
+}
+
 TEST(ManipulationPlanner, TrappedEndsAreNotTriedAgainWhileExpanding) {
   // The Cage sets trapped_end_failures 3: the same seed without the limit plans every query the
   // expansion draws, however often its end has left RRT-Connect's tree at its root before.

@@ -61,6 +61,7 @@ struct PlannerSettings {
   int rrtMaxIterations = 2000;
   int staticRoadmapNeighbors = 10;  // k of the static roadmap's k-nearest rule (and query links)
   int staticRoadmapConnect = 5000;  // RRT-Connect iterations per attempt to join two static-roadmap components
+  bool staticRoadmapLazy = false;   // static-roadmap edges checked when a query first needs them
   double rrtRange = 0.5;       // rad: RRT-Connect extension step in joint space
   int ikRestarts = 40;         // random IK restarts per closed-chain sample (CG∩CP)
   int ikBranches = 8;          // distinct IK branches kept per closed-chain sample

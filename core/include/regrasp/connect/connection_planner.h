@@ -61,6 +61,8 @@ struct ConnectionResult {
 struct ConnectionStats {
   std::uint64_t queries = 0, dynamicUpdates = 0, edgesLabelled = 0, rrtCalls = 0, repairs = 0;
   std::uint64_t fallbacks = 0;  // queries handed to RRT-Connect because the roadmap had no path
+  // A lazy static roadmap's edges whose robot states queries checked, and those checks.
+  std::uint64_t lazyEdges = 0, lazyEdgeChecks = 0;
   double seconds = 0.0;         // in plan()
 };
 

@@ -21,18 +21,21 @@ namespace regrasp {
 /// A held object moves farther than the robot, so a transfer visits more states of an edge:
 /// whether those are robot-valid too (`carry`) is left Unknown at build time (they were 65 % of
 /// the build's checks on the Cage) and settled by the first transfer query that checks the edge
-/// (ConnectionPlanner, setCarry). Each node and edge also keeps, per link body, the world AABB
-/// swept over its checked states: a placed object whose AABB misses all of them cannot collide
-/// with that edge, so labelling it needs no collision check (after Leven & Hutchinson's
-/// workspace-to-roadmap maps, which the paper's §4.3 cites through Han & Amato 2001).
+/// (ConnectionPlanner, setCarry). A lazy roadmap leaves the transit states Unknown as well
+/// (`transit`, settled by settleTransit when a transit query first needs the edge). Each node and
+/// edge also keeps, per link body, the world AABB swept over its checked states: a placed object
+/// whose AABB misses all of them cannot collide with that edge, so labelling it needs no collision
+/// check (after Leven & Hutchinson's workspace-to-roadmap maps, which the paper's §4.3 cites
+/// through Han & Amato 2001). An edge whose transit states are Unknown has no sweep yet.
 class StaticRoadmap {
 public:
-  /// Robot validity of an edge at the carrying resolution.
-  enum class Carry : std::uint8_t { Invalid = 0, Valid = 1, Unknown = 2 };
+  /// Robot validity of an edge's states at one resolution.
+  enum class Label : std::uint8_t { Invalid = 0, Valid = 1, Unknown = 2 };
   struct Edge {
     int a = -1, b = -1;
-    double length = 0.0;           // JointMetric distance of its ends
-    Carry carry = Carry::Unknown;  // robot-valid at the carrying resolution as well?
+    double length = 0.0;             // JointMetric distance of its ends
+    Label transit = Label::Valid;    // robot-valid at the transit resolution? (Unknown: lazy)
+    Label carry = Label::Unknown;    // robot-valid at the carrying resolution as well?
   };
 
   /// bodies: link bodies of the collision world (AABBs kept per body); 0 = no AABBs.
@@ -41,10 +44,13 @@ public:
   /// boxes: `bodies()` world AABBs of the link bodies at q (empty when bodies() == 0).
   int addNode(const VectorX& q, const std::vector<Eigen::AlignedBox3d>& boxes = {});
   /// Adds the undirected edge a-b once; returns its index (the existing one if present).
-  /// sweep: `bodies()` AABBs swept by the link bodies along it.
-  int addEdge(int a, int b, Carry carry = Carry::Unknown, const std::vector<Eigen::AlignedBox3d>& sweep = {});
+  /// sweep: `bodies()` AABBs swept by the link bodies along it (empty boxes when transit is Unknown).
+  int addEdge(int a, int b, const std::vector<Eigen::AlignedBox3d>& sweep = {}, Label transit = Label::Valid,
+              Label carry = Label::Unknown);
   /// Records what a carrying-resolution check of edge e found.
-  void setCarry(int e, Carry carry) { edges_[e].carry = carry; }
+  void setCarry(int e, Label carry) { edges_[e].carry = carry; }
+  /// Records what a transit-resolution check of edge e found, with the boxes swept by its states.
+  void setTransit(int e, Label transit, const std::vector<Eigen::AlignedBox3d>& sweep);
   int findEdge(int a, int b) const;  // -1 when absent
 
   int nodeCount() const { return static_cast<int>(nodes_.size()); }
@@ -87,6 +93,10 @@ struct StaticRoadmapOptions {
   int neighbours = 10;         // k of the k-nearest connection rule
   double step = 0.02;          // m: segment check resolution
   int maxSamplesPerNode = 200; // gives up on a scene with almost no free space
+  /// Edges are not checked at build time (their transit label and sweep stay Unknown until
+  /// settleTransit): Bohlin & Kavraki's Lazy PRM, for runs whose queries use few edges. Its
+  /// components are not known, so connectIterations does not apply.
+  bool lazy = false;
   /// RRT-Connect iterations per attempt to join a component to the largest one (0: none).
   int connectIterations = 0;
   double connectRange = 0.5;   // their extension step (rad, joint space)
@@ -94,8 +104,9 @@ struct StaticRoadmapOptions {
 
 /// Samples `nodes` uniform robot-valid configurations, then links each to its k nearest
 /// (JointMetric of `metric`) by RobotOnly checks of the states segmentValid visits at the
-/// transit resolution (carrying: Unknown), recording the swept AABBs. Then, with
-/// connectIterations > 0, joins the other components of two or more nodes to the largest one by
+/// transit resolution (carrying: Unknown), recording the swept AABBs; a lazy roadmap links them
+/// unchecked (transit: Unknown), so its components are only what the edges would join. Then, with
+/// connectIterations > 0 and an eager roadmap, joins the other components of two or more nodes to the largest one by
 /// RRT-Connect between their nearest nodes (the paths' states become nodes and edges), so that
 /// the roadmap captures the connectivity of the robot's free space through narrow passages
 /// uniform samples miss: a roadmap search that fails then means what §5.2 says it means.
@@ -103,6 +114,10 @@ struct StaticRoadmapOptions {
 StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& motion,
                                  const JointMetric& metric, const StaticRoadmapOptions& options,
                                  std::mt19937_64& rng, const StopCondition& stop);
+
+/// Settles the transit label of roadmap edge e when it is Unknown: RobotOnly checks of its states
+/// at `step`, as buildStaticRoadmap checks an edge, recording its sweep. Returns whether it is valid.
+bool settleTransit(StaticRoadmap& roadmap, int e, CollisionContext& ctx, const MotionMetric& motion, double step);
 
 /// World AABB of a box `local` (in a body frame) under pose t, as the collision world computes
 /// it, grown by `margin` metres.
