@@ -82,6 +82,21 @@ TEST(Scene, WrongType) {
   EXPECT_NE(e.reason().find("planner.alpha"), std::string::npos) << e.what();
 }
 
+TEST(Scene, SwitchParametersTakeTrueFalseOrOneZero) {
+  // The Cage sets static_roadmap_lazy: true; false and 0 turn it off; anything else names the key.
+  EXPECT_TRUE(loadScene(sourcePath("scenes/cage/scene.yaml"))->planner.staticRoadmapLazy);
+  for (const char* off : {"false", "0"}) {
+    const std::string path =
+        writeTemp("switch-off.yaml", replaced(cageText(), "static_roadmap_lazy: true", std::string("static_roadmap_lazy: ") + off));
+    EXPECT_FALSE(loadScene(path)->planner.staticRoadmapLazy) << off;
+  }
+  LoadError e = loadError("switch.yaml", replaced(cageText(), "static_roadmap_lazy: true", "static_roadmap_lazy: 2"));
+  EXPECT_NE(e.reason().find("planner.static_roadmap_lazy"), std::string::npos) << e.what();
+  EXPECT_NE(e.reason().find("must be 0 or 1"), std::string::npos) << e.what();
+  LoadError w = loadError("switch.yaml", replaced(cageText(), "static_roadmap_lazy: true", "static_roadmap_lazy: yes please"));
+  EXPECT_NE(w.reason().find("planner.static_roadmap_lazy"), std::string::npos) << w.what();
+}
+
 TEST(Scene, MissingMesh) {
   LoadError e = loadError("mesh.yaml", replaced(cageText(), "shape: {type: box, size: [0.40, 0.04, 0.04], color: [0.90, 0.20, 0.15]}",
                                                 "shape: {type: mesh, file: missing_bar.stl}"));

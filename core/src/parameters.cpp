@@ -35,7 +35,7 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "RRT-Connect iterations per attempt to join a static-roadmap component to the largest one (0 = none)",
        [](const PlannerSettings& s) { return double(s.staticRoadmapConnect); },
        [](PlannerSettings& s, double v) { s.staticRoadmapConnect = int(v); }},
-      {"static_roadmap_lazy", K::Integer, 0, 1,
+      {"static_roadmap_lazy", K::Switch, 0, 1,
        "1: static-roadmap edges are checked for the robot when a query first needs them, not when the roadmap is "
        "built (Lazy PRM; its components are unknown, so static_roadmap_connect does not apply; 0 = all checked at "
        "build)",
@@ -84,6 +84,10 @@ void setParameter(PlannerSettings& settings, const ParameterDecl& decl, double v
   std::ostringstream os;
   if (!std::isfinite(value)) {
     os << decl.name << " must be a finite number";
+    throw std::invalid_argument(os.str());
+  }
+  if (decl.kind == ParameterDecl::Kind::Switch && value != 0.0 && value != 1.0) {
+    os << decl.name << " must be 0 or 1 (off or on), got " << value;
     throw std::invalid_argument(os.str());
   }
   if (decl.kind == ParameterDecl::Kind::Integer && value != std::floor(value)) {

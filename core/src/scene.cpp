@@ -681,7 +681,9 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
         r.fail(kv.first, "planner." + name, "unknown planner parameter (known: " + list + ")");
       }
       try {
-        setParameter(s.planner, *d, r.number(kv.second, "planner." + name));
+        const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
+        const bool word = d->kind == ParameterDecl::Kind::Switch && (text == "true" || text == "false");
+        setParameter(s.planner, *d, word ? double(text == "true") : r.number(kv.second, "planner." + name));
       } catch (const std::invalid_argument& e) {
         r.fail(kv.second, "planner." + name, e.what());
       }

@@ -1,5 +1,6 @@
 #include "regrasp/gui/parameter_panel.h"
 
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -29,7 +30,14 @@ ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) {
                             .arg(decl.max);
     label->setToolTip(tip);
     Editor editor{&decl, {}};
-    if (decl.kind == ParameterDecl::Kind::Integer && fitsInt(decl)) {
+    if (decl.kind == ParameterDecl::Kind::Switch) {
+      auto* box = new QCheckBox(this);
+      box->setObjectName(QStringLiteral("param_%1").arg(QString::fromStdString(decl.name)));
+      box->setToolTip(tip);
+      connect(box, &QCheckBox::toggled, this, [this, &decl](bool on) { edited(decl, on ? 1.0 : 0.0); });
+      editor.show = [box](double v) { box->setChecked(v != 0.0); };
+      form->addRow(label, box);
+    } else if (decl.kind == ParameterDecl::Kind::Integer && fitsInt(decl)) {
       auto* box = new QSpinBox(this);
       box->setObjectName(QStringLiteral("param_%1").arg(QString::fromStdString(decl.name)));
       box->setRange(static_cast<int>(decl.min), static_cast<int>(decl.max));

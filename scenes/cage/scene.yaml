@@ -83,4 +83,4 @@ planner:
   # Its queries settle a few dozen of the static roadmap's ~1,800 edges at most (seed 1: 7), so
   # they are checked when first needed, not all at build time (docs/architecture.md, "Lazy static
   # roadmap"): seeds 1-100, median 41,102 checks against 51,680.5.
-  static_roadmap_lazy: 1
+  static_roadmap_lazy: true

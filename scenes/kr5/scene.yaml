@@ -99,4 +99,4 @@ planner:
   # The meshes make the static roadmap's edges dear (about 400,000 checks at build time) and the
   # queries use few of them: checked when first needed (docs/architecture.md, "Lazy static
   # roadmap"): seeds 1-5, median 95,791 checks and 0.6 s against 501,078 and 4.4 s.
-  static_roadmap_lazy: 1
+  static_roadmap_lazy: true

@@ -133,6 +133,6 @@ planner:
   # Components grow along CG∩CP by extensions (docs/architecture.md), as in the Cage: seeds 1-12
   # at 60 s, 7 solved with 0.5 against 4 without. Local sampling (the Cage's 0.5) solved none of 1-6.
   extension: 0.5
-  # static_roadmap_lazy stays 0: the robot alone passes the X only through a passage its static
+  # static_roadmap_lazy stays false: the robot alone passes the X only through a passage its static
   # roadmap's components are joined across at build time (static_roadmap_connect), which a lazy
   # roadmap cannot do (seeds 1-20 at 30 s: 3 solved lazy against 14).

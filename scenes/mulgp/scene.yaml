@@ -124,4 +124,4 @@ planner:
   query_checks: 15000
   # Its queries use few of the static roadmap's edges: checked when first needed (docs/architecture.md,
   # "Lazy static roadmap"): seeds 1-20, median 91,412 checks against 114,434.
-  static_roadmap_lazy: 1
+  static_roadmap_lazy: true

@@ -70,4 +70,4 @@ planner:
   ik_restarts: 20
   # Its queries use few of the static roadmap's edges: checked when first needed (docs/architecture.md,
   # "Lazy static roadmap"): seeds 1-10, median 4,906 checks against 25,486.
-  static_roadmap_lazy: 1
+  static_roadmap_lazy: true

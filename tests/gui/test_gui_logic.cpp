@@ -320,6 +320,15 @@ private slots:
     QVERIFY(ntry);
     ntry->setValue(55);
     QCOMPARE(panel.settings().ntry, 55);
+    // A switch is a check box.
+    auto* lazy = panel.findChild<QCheckBox*>(QStringLiteral("param_static_roadmap_lazy"));
+    QVERIFY(lazy);
+    QVERIFY(!lazy->isChecked());
+    lazy->setChecked(true);
+    QVERIFY(panel.settings().staticRoadmapLazy);
+    s.staticRoadmapLazy = false;
+    panel.setSettings(s);
+    QVERIFY(!lazy->isChecked());
   }
 
   // --- settings -------------------------------------------------------------------------------
