@@ -338,7 +338,9 @@ void printSummary(std::ostream& out, const std::vector<RunRecord>& records, cons
   std::map<std::pair<std::size_t, double>, std::vector<const RunRecord*>> groups;
   for (const auto& r : records) groups[{r.run.scene, r.run.alpha}].push_back(&r);
   out << "summary (median, min, max over solved runs):\n";
-  for (const auto& [key, rows] : groups) {
+  for (const auto& group : groups) {
+    const auto& key = group.first;
+    const std::vector<const RunRecord*>& rows = group.second;  // a plain reference: lambdas below capture it (C++17)
     const int solved = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const RunRecord* r) { return r->solved; }));
     const int valid = static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const RunRecord* r) { return r->hasPath && r->valid; }));
     std::ostringstream rate;
