@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 #include "regrasp/cgcp/sampler.h"
@@ -14,6 +15,17 @@ using namespace regrasp::test;
 namespace {
 
 std::shared_ptr<const Scene> scene(const std::string& name) { return loadScene(sourcePath("scenes/" + name + "/scene.yaml")); }
+
+// Seed 1 of scene s with `change` applied to its settings, under a generous time limit: CI
+// machines are slower than the figures in docs/benchmarks.md.
+PlanResult solveSeed1(const std::shared_ptr<const Scene>& s, const std::function<void(PlannerSettings&)>& change = {}) {
+  PlannerSettings p = s->planner;
+  p.seed = 1;
+  p.timeLimit = 300;
+  if (change) change(p);
+  ManipulationPlanner planner(s, p);
+  return planner.solve(StopCondition());
+}
 
 PlanResult solveWall(double alpha, std::uint64_t seed) {
   auto s = scene("wall");
@@ -232,11 +244,7 @@ TEST(ManipulationPlanner, ResultJsonRoundTrips) {
 
 TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
   auto s = scene("cage");
-  PlannerSettings p = s->planner;
-  p.seed = 1;
-  p.timeLimit = 300;  // generous: CI machines are slower than the figures in docs/benchmarks.md
-  ManipulationPlanner planner(s, p);
-  const PlanResult r = planner.solve(StopCondition());
+  const PlanResult r = solveSeed1(s);
   ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;
   PathValidator v(s);
   const auto report = v.validate(r);
@@ -263,19 +271,11 @@ TEST(ManipulationPlanner, SolvesTheCageWithRegraspsThroughThePassage) {
 }
 
 TEST(ManipulationPlanner, LazyStaticRoadmapChecksTheEdgesItsQueriesUse) {
-  // The Cage sets static_roadmap_lazy 1: the same seed with an eager roadmap checks all its edges
-  // at build time, where the lazy one checks the nodes and then the few edges queries reach.
+  // The Cage sets static_roadmap_lazy: true. The same seed with an eager roadmap checks all its
+  // edges at build time, where the lazy one checks the nodes and then the few edges queries reach.
   auto s = scene("cage");
   ASSERT_TRUE(s->planner.staticRoadmapLazy);
-  auto solve = [&](bool lazy) {
-    PlannerSettings p = s->planner;
-    p.seed = 1;
-    p.timeLimit = 300;
-    p.staticRoadmapLazy = lazy;
-    ManipulationPlanner planner(s, p);
-    return planner.solve(StopCondition());
-  };
-  const PlanResult lazy = solve(true), eager = solve(false);
+  const PlanResult lazy = solveSeed1(s), eager = solveSeed1(s, [](PlannerSettings& p) { p.staticRoadmapLazy = false; });
   PathValidator v(s);
   for (const PlanResult* r : {&lazy, &eager}) {
     ASSERT_TRUE(r->solved) << r->status << ": " << r->reason;
@@ -294,15 +294,7 @@ TEST(ManipulationPlanner, TrappedEndsAreNotTriedAgainWhileExpanding) {
   // expansion draws, however often its end has left RRT-Connect's tree at its root before.
   auto s = scene("cage");
   ASSERT_EQ(s->planner.trappedEndFailures, 3);
-  auto solve = [&](int limit) {
-    PlannerSettings p = s->planner;
-    p.seed = 1;
-    p.timeLimit = 300;
-    p.trappedEndFailures = limit;
-    ManipulationPlanner planner(s, p);
-    return planner.solve(StopCondition());
-  };
-  const PlanResult limited = solve(3), unlimited = solve(0);
+  const PlanResult limited = solveSeed1(s), unlimited = solveSeed1(s, [](PlannerSettings& p) { p.trappedEndFailures = 0; });
   ASSERT_TRUE(limited.solved) << limited.reason;
   ASSERT_TRUE(unlimited.solved) << unlimited.reason;
   EXPECT_TRUE(PathValidator(s).validate(limited).valid);
