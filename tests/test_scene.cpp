@@ -92,9 +92,10 @@ TEST(Scene, SwitchParametersTakeTrueFalseOrOneZero) {
   }
   LoadError e = loadError("switch.yaml", replaced(cageText(), "static_roadmap_lazy: true", "static_roadmap_lazy: 2"));
   EXPECT_NE(e.reason().find("planner.static_roadmap_lazy"), std::string::npos) << e.what();
-  EXPECT_NE(e.reason().find("must be 0 or 1"), std::string::npos) << e.what();
+  EXPECT_NE(e.reason().find("expected true, false, 1 or 0, got '2'"), std::string::npos) << e.what();
   LoadError w = loadError("switch.yaml", replaced(cageText(), "static_roadmap_lazy: true", "static_roadmap_lazy: yes please"));
   EXPECT_NE(w.reason().find("planner.static_roadmap_lazy"), std::string::npos) << w.what();
+  EXPECT_NE(w.reason().find("expected true, false, 1 or 0"), std::string::npos) << w.what();
 }
 
 TEST(Scene, MissingMesh) {

@@ -474,18 +474,7 @@ int cmdBench(const std::vector<std::string>& argv, std::ostream& out, std::ostre
     e.stem = stem(e.name);
     if (int n = stems[e.stem]++; n > 0) e.stem += "_" + std::to_string(n + 1);
     e.settings = e.scene->planner;
-    for (const auto& d : plannerParameters()) {
-      if (d.name == "alpha" || d.name == "seed") continue;
-      std::string flag = d.name;
-      std::replace(flag.begin(), flag.end(), '_', '-');
-      if (auto v = args.getDouble(flag)) {
-        try {
-          setParameter(e.settings, d, *v);
-        } catch (const std::invalid_argument& ex) {
-          throw UsageError("option --" + flag + ": " + ex.what());
-        }
-      }
-    }
+    applyPlannerFlags(args, e.settings, {"alpha", "seed"});  // --alpha is a list here; seeds are --first-seed, --seeds
     for (const auto& w : e.scene->warnings) err << "warning: " << file << ": " << w << "\n";
     scenes.push_back(std::move(e));
   }

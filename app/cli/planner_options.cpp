@@ -1,5 +1,6 @@
 #include "planner_options.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -21,11 +22,20 @@ std::vector<std::string> plannerFlags() {
   return flags;
 }
 
-void applyPlannerFlags(const Args& args, PlannerSettings& settings) {
+void applyPlannerFlags(const Args& args, PlannerSettings& settings, const std::vector<std::string>& skip) {
   for (const auto& d : plannerParameters()) {
+    if (std::find(skip.begin(), skip.end(), d.name) != skip.end()) continue;
     const std::string flag = flagName(d.name);
-    auto v = args.getDouble(flag);
-    if (!v) continue;
+    const auto text = args.get(flag);
+    if (!text) continue;
+    std::optional<double> v;
+    if (d.kind == ParameterDecl::Kind::Switch) {  // true/false as in a scene file, or 1/0
+      if (*text != "true" && *text != "false" && *text != "1" && *text != "0")
+        throw UsageError("option --" + flag + ": expects true, false, 1 or 0, got '" + *text + "'");
+      v = *text == "true" || *text == "1" ? 1.0 : 0.0;
+    } else {
+      v = args.getDouble(flag);
+    }
     try {
       setParameter(settings, d, *v);
     } catch (const std::invalid_argument& e) {

@@ -681,9 +681,16 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
         r.fail(kv.first, "planner." + name, "unknown planner parameter (known: " + list + ")");
       }
       try {
-        const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
-        const bool word = d->kind == ParameterDecl::Kind::Switch && (text == "true" || text == "false");
-        setParameter(s.planner, *d, word ? double(text == "true") : r.number(kv.second, "planner." + name));
+        double value = 0.0;
+        if (d->kind == ParameterDecl::Kind::Switch) {
+          const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
+          if (text != "true" && text != "false" && text != "1" && text != "0")
+            r.fail(kv.second, "planner." + name, "expected true, false, 1 or 0, got '" + text + "'");
+          value = text == "true" || text == "1" ? 1.0 : 0.0;
+        } else {
+          value = r.number(kv.second, "planner." + name);
+        }
+        setParameter(s.planner, *d, value);
       } catch (const std::invalid_argument& e) {
         r.fail(kv.second, "planner." + name, e.what());
       }

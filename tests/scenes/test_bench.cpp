@@ -220,6 +220,8 @@ TEST(BenchCli, BadInputExitsTwo) {
       {"bench", wall, "--alpha", "1.5"},
       {"bench", wall, "--shard", "3/2"},
       {"bench", wall, "--ntry", "0"},
+      {"bench", wall, "--static-roadmap-lazy", "maybe"},  // a switch: true, false, 1 or 0
+      {"bench", wall, "--static-roadmap-lazy", "2"},
       {"bench", wall, "--seed", "3"},  // the seed is each run's own: --first-seed
       {"bench", wall, wall, "--bogus"},
   };
@@ -228,6 +230,17 @@ TEST(BenchCli, BadInputExitsTwo) {
     EXPECT_EQ(runCli(c, nullptr, &err), 2) << c.back();
     EXPECT_EQ(err.rfind("error: ", 0), 0u) << err;
   }
+}
+
+TEST(BenchCli, SwitchFlagsTakeTrueFalseOneOrZero) {
+  const std::string wall = sourcePath("scenes/wall/scene.yaml");
+  for (const char* v : {"true", "false", "1", "0"}) {
+    std::string out, err;
+    EXPECT_EQ(runCli({"bench", wall, "--seeds", "1", "--static-roadmap-lazy", v, "--list"}, &out, &err), 0) << v << ": " << err;
+  }
+  std::string err;
+  EXPECT_EQ(runCli({"bench", wall, "--static-roadmap-lazy", "yes", "--list"}, nullptr, &err), 2);
+  EXPECT_NE(err.find("--static-roadmap-lazy: expects true, false, 1 or 0, got 'yes'"), std::string::npos) << err;
 }
 
 // Two Wall runs: the one real planner campaign of the suite (a few seconds each).

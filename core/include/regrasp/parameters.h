@@ -10,7 +10,7 @@ namespace regrasp {
 
 /// One tunable planner parameter: name, kind, range, one-line meaning, and its field.
 struct ParameterDecl {
-  enum class Kind { Real, Integer, Switch };  // Switch: 0 (off) or 1 (on); `true`/`false` in a scene
+  enum class Kind { Real, Integer, Switch };  // Switch: 0 (off) or 1 (on); also `true`/`false` in a scene or flag
   std::string name;      // scene key and CLI flag (--name), e.g. "alpha"
   Kind kind = Kind::Real;
   double min = 0.0, max = 0.0;
