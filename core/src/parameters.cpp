@@ -36,9 +36,9 @@ const std::vector<ParameterDecl>& plannerParameters() {
        [](const PlannerSettings& s) { return double(s.staticRoadmapConnect); },
        [](PlannerSettings& s, double v) { s.staticRoadmapConnect = int(v); }},
       {"static_roadmap_lazy", K::Switch, 0, 1,
-       "1: static-roadmap edges are checked for the robot when a query first needs them, not when the roadmap is "
-       "built (Lazy PRM; its components are unknown, so static_roadmap_connect does not apply; 0 = all checked at "
-       "build)",
+       "check the static roadmap's edges for the robot when a query first needs them, not when the roadmap is "
+       "built (Lazy PRM; its components are then unknown, so static_roadmap_connect does not apply; off = all "
+       "checked at build)",
        [](const PlannerSettings& s) { return double(s.staticRoadmapLazy); },
        [](PlannerSettings& s, double v) { s.staticRoadmapLazy = v != 0.0; }},
       {"rrt_range", K::Real, 1e-3, 10.0, "RRT-Connect extension step (rad, joint space)",

@@ -24,10 +24,10 @@ ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) {
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   for (const ParameterDecl& decl : plannerParameters()) {
     auto* label = new QLabel(QString::fromStdString(decl.name), this);
-    const QString tip = QStringLiteral("%1\nrange [%2, %3]")
-                            .arg(QString::fromStdString(decl.meaning))
-                            .arg(decl.min)
-                            .arg(decl.max);
+    const QString meaning = QString::fromStdString(decl.meaning);
+    const QString tip = decl.kind == ParameterDecl::Kind::Switch
+                            ? QStringLiteral("%1\non or off").arg(meaning)
+                            : QStringLiteral("%1\nrange [%2, %3]").arg(meaning).arg(decl.min).arg(decl.max);
     label->setToolTip(tip);
     Editor editor{&decl, {}};
     if (decl.kind == ParameterDecl::Kind::Switch) {

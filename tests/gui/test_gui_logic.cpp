@@ -323,6 +323,7 @@ private slots:
     // A switch is a check box.
     auto* lazy = panel.findChild<QCheckBox*>(QStringLiteral("param_static_roadmap_lazy"));
     QVERIFY(lazy);
+    QVERIFY(lazy->toolTip().endsWith(QStringLiteral("on or off")));
     QVERIFY(!lazy->isChecked());
     lazy->setChecked(true);
     QVERIFY(panel.settings().staticRoadmapLazy);
