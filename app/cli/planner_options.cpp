@@ -30,9 +30,8 @@ void applyPlannerFlags(const Args& args, PlannerSettings& settings, const std::v
     if (!text) continue;
     std::optional<double> v;
     if (d.kind == ParameterDecl::Kind::Switch) {  // true/false as in a scene file, or 1/0
-      if (*text != "true" && *text != "false" && *text != "1" && *text != "0")
-        throw UsageError("option --" + flag + ": expects true, false, 1 or 0, got '" + *text + "'");
-      v = *text == "true" || *text == "1" ? 1.0 : 0.0;
+      v = parseSwitch(*text);
+      if (!v) throw UsageError("option --" + flag + ": expects true, false, 1 or 0, got '" + *text + "'");
     } else {
       v = args.getDouble(flag);
     }

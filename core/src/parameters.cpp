@@ -80,6 +80,12 @@ const ParameterDecl* findParameter(const std::string& name) {
   return nullptr;
 }
 
+std::optional<double> parseSwitch(const std::string& text) {
+  if (text == "true" || text == "1") return 1.0;
+  if (text == "false" || text == "0") return 0.0;
+  return std::nullopt;
+}
+
 void setParameter(PlannerSettings& settings, const ParameterDecl& decl, double value) {
   std::ostringstream os;
   if (!std::isfinite(value)) {

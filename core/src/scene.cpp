@@ -684,9 +684,9 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
         double value = 0.0;
         if (d->kind == ParameterDecl::Kind::Switch) {
           const std::string text = kv.second.IsScalar() ? kv.second.Scalar() : "";
-          if (text != "true" && text != "false" && text != "1" && text != "0")
-            r.fail(kv.second, "planner." + name, "expected true, false, 1 or 0, got '" + text + "'");
-          value = text == "true" || text == "1" ? 1.0 : 0.0;
+          const std::optional<double> on = parseSwitch(text);
+          if (!on) r.fail(kv.second, "planner." + name, "expected true, false, 1 or 0, got '" + text + "'");
+          value = *on;
         } else {
           value = r.number(kv.second, "planner." + name);
         }

@@ -1,6 +1,7 @@
 #pragma once
 // Planner parameters declared once; the scene's `planner:` section, the CLI flags and the
 // studio's parameter panel are all generated from this table.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct ParameterDecl {
 const std::vector<ParameterDecl>& plannerParameters();
 /// The declaration named `name`, or nullptr.
 const ParameterDecl* findParameter(const std::string& name);
+/// The value of a Switch written `text`: "true" or "1" is 1, "false" or "0" is 0, else nullopt.
+std::optional<double> parseSwitch(const std::string& text);
 /// Sets a parameter after checking kind and range; throws std::invalid_argument with a
 /// message naming the parameter and its range.
 void setParameter(PlannerSettings& settings, const ParameterDecl& decl, double value);
