@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <ostream>
@@ -300,59 +301,65 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   }
 #endif
-  // The three planners take turns on each query, so a change in machine load (other
-  // processes) falls on all of them alike.
-  for (std::size_t i = 0; i < queries.size(); ++i) {
+  // The planners take turns on each query, so a change in machine load (other processes) falls
+  // on all of them alike. Which one goes first rotates: a planner that follows another on the
+  // same query finds the caches warm (the same meshes, near the same states), and on the Cage
+  // that alone made the second one's median time some 12 % lower.
+  std::vector<std::function<void(std::size_t)>> solvers;
+  solvers.push_back([&](std::size_t i) {
     const DrawnQuery& d = queries[i];
-    {
-      const double cpu0 = threadSeconds();
-      ConnectionResult r = planner.plan(d.query, ctx, StopCondition());
-      Run run;
-      run.cpuSeconds = threadSeconds() - cpu0;
-      run.solved = r.solved();
-      run.seconds = r.seconds;
-      run.checks = r.checks;
-      run.status = toString(r.status);
-      run.valid = run.solved && validate(r.path, d);
-      run.pathStates = pathStates(r.path, d);
-      labelled.runs.push_back(run);
-      connection.push_back(std::move(r));
-    }
-    {
-      // (b) Plain RRT-Connect: same validity, range and budget, no iteration cap.
-      RrtConnectRequest request;
-      request.start = d.query.from;
-      request.goal = d.query.to;
-      request.maxIterations = std::numeric_limits<int>::max();
-      request.range = settings.rrtRange;
-      std::mt19937_64 rng(seed * 1000003ULL + i);
-      const std::uint64_t checks0 = ctx.counters.checks;
-      const Stopwatch clock;
-      const double cpu0 = threadSeconds();
-      const RrtConnectResult r = rrtConnect(scene->robot, request, fullStateValidity(ctx, d.query.object),
-                                            fullEdgeValidity(ctx, metric, d.query.object, settings.stepSize), rng,
-                                            StopCondition::timeout(budget));
-      Run run;
-      run.seconds = clock.seconds();
-      run.cpuSeconds = threadSeconds() - cpu0;
-      run.checks = ctx.counters.checks - checks0;
-      run.solved = r.solved();
-      run.status = toString(r.status);
-      run.valid = run.solved && validate(r.path, d);
-      run.pathStates = pathStates(r.path, d);
-      plain.runs.push_back(run);
-    }
+    const double cpu0 = threadSeconds();
+    ConnectionResult r = planner.plan(d.query, ctx, StopCondition());
+    Run run;
+    run.cpuSeconds = threadSeconds() - cpu0;
+    run.solved = r.solved();
+    run.seconds = r.seconds;
+    run.checks = r.checks;
+    run.status = toString(r.status);
+    run.valid = run.solved && validate(r.path, d);
+    run.pathStates = pathStates(r.path, d);
+    labelled.runs.push_back(run);
+    connection.push_back(std::move(r));
+  });
+  solvers.push_back([&](std::size_t i) {
+    const DrawnQuery& d = queries[i];
+    // (b) Plain RRT-Connect: same validity, range and budget, no iteration cap.
+    RrtConnectRequest request;
+    request.start = d.query.from;
+    request.goal = d.query.to;
+    request.maxIterations = std::numeric_limits<int>::max();
+    request.range = settings.rrtRange;
+    std::mt19937_64 rng(seed * 1000003ULL + i);
+    const std::uint64_t checks0 = ctx.counters.checks;
+    const Stopwatch clock;
+    const double cpu0 = threadSeconds();
+    const RrtConnectResult r = rrtConnect(scene->robot, request, fullStateValidity(ctx, d.query.object),
+                                          fullEdgeValidity(ctx, metric, d.query.object, settings.stepSize), rng,
+                                          StopCondition::timeout(budget));
+    Run run;
+    run.seconds = clock.seconds();
+    run.cpuSeconds = threadSeconds() - cpu0;
+    run.checks = ctx.counters.checks - checks0;
+    run.solved = r.solved();
+    run.status = toString(r.status);
+    run.valid = run.solved && validate(r.path, d);
+    run.pathStates = pathStates(r.path, d);
+    plain.runs.push_back(run);
+  });
 #ifdef REGRASP_HAVE_OMPL
-    if (withOmpl) {
+  if (withOmpl)
+    solvers.push_back([&](std::size_t i) {
+      const DrawnQuery& d = queries[i];
       // (c) OMPL's RRTConnect through the same checker.
       std::vector<VectorX> path;
       Run run = solveOmpl(*scene, d.query, ctx, metric, settings, path);
       run.valid = run.solved && validate(path, d);
       run.pathStates = pathStates(path, d);
       ompl.runs.push_back(run);
-    }
+    });
 #endif
-  }
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    for (std::size_t k = 0; k < solvers.size(); ++k) solvers[(i + k) % solvers.size()](i);
 
   const ConnectionStats& cs = planner.stats();
   int transit = 0;

@@ -45,6 +45,38 @@ TEST(CliBenchConnect, WritesTheThreePlannersSideBySide) {
   std::filesystem::remove(file);
 }
 
+// The planners take turns on each query and which one goes first rotates (it differs with and
+// without OMPL's): what each one finds must not depend on that order, only its time may.
+TEST(CliBenchConnect, ResultsDoNotDependOnWhichPlannerGoesFirst) {
+  const std::string scene = testing::cageScene();
+  if (scene.empty()) GTEST_SKIP() << "scenes/cage/scene.yaml is not in the tree yet";
+  const std::string base = (std::filesystem::temp_directory_path() /
+                            ("regrasp-bench-connect-order-" + std::to_string(::getpid()))).string();
+  auto perQuery = [&](bool ompl) {
+    const std::string file = base + (ompl ? "-ompl.json" : "-no-ompl.json");
+    std::vector<std::string> args{"bench-connect", scene, "--queries", "6", "--seed", "2", "--per-query", "--out", file};
+    if (!ompl) args.push_back("--no-ompl");
+    std::string err;
+    EXPECT_EQ(runCli(args, nullptr, &err), 0) << err;
+    std::ifstream f(file);
+    const nlohmann::json j = nlohmann::json::parse(f);
+    std::filesystem::remove(file);
+    return j;
+  };
+  const nlohmann::json with = perQuery(true), without = perQuery(false);
+  if (with.at("ompl_rrt_connect").is_null()) GTEST_SKIP() << "built without OMPL: one turn order only";
+  ASSERT_EQ(with.at("per_query").size(), 6u);
+  ASSERT_EQ(without.at("per_query").size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i)
+    for (const char* planner : {"labelled_roadmap", "rrt_connect"}) {
+      const nlohmann::json& a = with.at("per_query")[i].at(planner);
+      const nlohmann::json& b = without.at("per_query")[i].at(planner);
+      EXPECT_EQ(a.at("status"), b.at("status")) << planner << ", query " << i;
+      EXPECT_EQ(a.at("checks"), b.at("checks")) << planner << ", query " << i;
+      EXPECT_EQ(a.at("path_states"), b.at("path_states")) << planner << ", query " << i;
+    }
+}
+
 TEST(CliBenchConnect, BadInputExitsTwo) {
   std::string err;
   EXPECT_EQ(runCli({"bench-connect"}, nullptr, &err), 2);
