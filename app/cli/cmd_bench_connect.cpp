@@ -303,8 +303,8 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
 #endif
   // The planners take turns on each query, so a change in machine load (other processes) falls
   // on all of them alike. Which one goes first rotates: a planner that follows another on the
-  // same query finds the caches warm (the same meshes, near the same states), and on the Cage
-  // that alone made the second one's median time some 12 % lower.
+  // same query finds the caches warm (the same meshes, near the same states); on the Cage,
+  // RRT-Connect first instead of the labelled planner raised the median ratio by 13-15 %.
   std::vector<std::function<void(std::size_t)>> solvers;
   solvers.push_back([&](std::size_t i) {
     const DrawnQuery& d = queries[i];
