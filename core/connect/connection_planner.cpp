@@ -539,6 +539,9 @@ struct ConnectionPlanner::Impl {
     const std::vector<int> edges{queryEdgeBetween(startNode(), es), queryEdgeBetween(es, eg),
                                  queryEdgeBetween(eg, goalNode())};
     if (std::find(edges.begin(), edges.end(), -1) != edges.end() || !labelPath(vertices, edges)) return false;
+    // labelPath passes over edges whose labels were known before it; the route needs all free.
+    if (std::any_of(edges.begin(), edges.end(), [&](int e) { return edgeLabel[e] != EdgeLabel::Free || blocked(e); }))
+      return false;
     result.path = {vertex(startNode()), vertex(es), vertex(eg), vertex(goalNode())};
     result.status = ConnectionStatus::Solved;
     return true;
