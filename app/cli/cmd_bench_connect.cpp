@@ -217,8 +217,8 @@ Run solveOmpl(const Scene& scene, const ConnectionQuery& q, CollisionContext& ct
   ss.setPlanner(planner);
   Run run;
   const std::uint64_t checks0 = ctx.counters.checks;
+  const double cpu0 = threadSeconds();  // outside the wall-clock span, as in (b) below
   const Stopwatch clock;
-  const double cpu0 = threadSeconds();
   ss.setup();
   const StopCondition stop = StopCondition::timeout(q.budgetSeconds);
   const ob::PlannerStatus status = ss.solve(ob::PlannerTerminationCondition([&stop] { return stop(); }));
@@ -331,8 +331,10 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     request.range = settings.rrtRange;
     std::mt19937_64 rng(seed * 1000003ULL + i);
     const std::uint64_t checks0 = ctx.counters.checks;
-    const Stopwatch clock;
+    // The CPU clock is read outside the wall-clock span: reading it is a system call (1.7 us on
+    // the benchmark VM, 1.4 % of a median query here), and (a)'s span, inside plan(), has none.
     const double cpu0 = threadSeconds();
+    const Stopwatch clock;
     const RrtConnectResult r = rrtConnect(scene->robot, request, fullStateValidity(ctx, d.query.object),
                                           fullEdgeValidity(ctx, metric, d.query.object, settings.stepSize), rng,
                                           StopCondition::timeout(budget));
