@@ -235,8 +235,9 @@ Run solveOmpl(const Scene& scene, const ConnectionQuery& q, CollisionContext& ct
 
 void printRow(std::ostream& out, const Summary& s) {
   char line[160];
-  std::snprintf(line, sizeof(line), "%-18s %4d/%-4zu %9.4f %10.4f %13.4f %12.0f\n", s.name.c_str(), s.solved(),
-                s.runs.size(), s.meanTime(), s.medianTime(), s.medianCpuTime(), s.meanChecks());
+  // Milliseconds with three decimals: a median query takes tens of microseconds.
+  std::snprintf(line, sizeof(line), "%-18s %4d/%-4zu %9.3f %10.3f %13.3f %12.1f\n", s.name.c_str(), s.solved(),
+                s.runs.size(), 1e3 * s.meanTime(), 1e3 * s.medianTime(), 1e3 * s.medianCpuTime(), s.meanChecks());
   out << line;
 }
 
@@ -425,7 +426,7 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
   std::snprintf(head, sizeof(head), "static roadmap: %d nodes, %d edges, %d components, %.3f s%s\n", info.nodes,
                 info.edges, info.components, info.seconds, info.fromCache ? " (from cache)" : "");
   out << head;
-  out << "planner            solved     mean_s   median_s  median_cpu_s  mean_checks\n";
+  out << "planner            solved    mean_ms  median_ms median_cpu_ms  mean_checks\n";
   printRow(out, labelled);
   printRow(out, plain);
   if (withOmpl) printRow(out, ompl);

@@ -26,7 +26,16 @@ TEST(CliBenchConnect, WritesTheThreePlannersSideBySide) {
   ASSERT_EQ(runCli({"bench-connect", scene, "--queries", "4", "--seed", "3", "--budget", "20", "--out", file}, &out, &err),
             0)
       << err;
-  EXPECT_NE(out.find("labelled_roadmap"), std::string::npos);
+  // The table's times are in milliseconds: a query of tens of microseconds must not print as 0.
+  ASSERT_NE(out.find("median_ms"), std::string::npos) << out;
+  const std::size_t row = out.find("\nlabelled_roadmap ");
+  ASSERT_NE(row, std::string::npos) << out;
+  std::istringstream fields(out.substr(row + 1));
+  std::string name, solved;
+  double meanMs = 0.0, medianMs = 0.0;
+  fields >> name >> solved >> meanMs >> medianMs;
+  EXPECT_EQ(solved, "4/4");
+  EXPECT_GT(medianMs, 0.0) << out;
   std::ifstream f(file);
   ASSERT_TRUE(f.good());
   const nlohmann::json j = nlohmann::json::parse(f);
