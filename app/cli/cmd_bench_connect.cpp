@@ -276,15 +276,14 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     d->query.validatorResolution = false;
     queries.push_back(std::move(*d));
   }
-  auto pathStates = [&](const std::vector<VectorX>& path, const DrawnQuery& d) {
-    int n = 0;
+  // A planner's run on query d, its path re-checked independently (outside the timings).
+  auto record = [&](Summary& summary, Run run, const std::vector<VectorX>& path, const DrawnQuery& d) {
+    run.valid = run.solved && !path.empty() && path.front() == d.query.from && path.back() == d.query.to &&
+                pathValid(checker, metric, path, d.query.object, settings.stepSize);
+    run.pathStates = 0;
     for (std::size_t k = 1; k < path.size(); ++k)
-      n += segmentSteps(metric, path[k - 1], path[k], d.query.object, settings.stepSize);
-    return n;
-  };
-  auto validate = [&](const std::vector<VectorX>& path, const DrawnQuery& d) {
-    return !path.empty() && path.front() == d.query.from && path.back() == d.query.to &&
-           pathValid(checker, metric, path, d.query.object, settings.stepSize);
+      run.pathStates += segmentSteps(metric, path[k - 1], path[k], d.query.object, settings.stepSize);
+    summary.runs.push_back(run);
   };
 
   // (a) Labelled static roadmap with RRT-Connect repairs; its roadmap is built once, first.
@@ -317,9 +316,7 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     run.seconds = r.seconds;
     run.checks = r.checks;
     run.status = toString(r.status);
-    run.valid = run.solved && validate(r.path, d);
-    run.pathStates = pathStates(r.path, d);
-    labelled.runs.push_back(run);
+    record(labelled, run, r.path, d);
     connection.push_back(std::move(r));
   });
   solvers.push_back([&](std::size_t i) {
@@ -345,9 +342,7 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
     run.checks = ctx.counters.checks - checks0;
     run.solved = r.solved();
     run.status = toString(r.status);
-    run.valid = run.solved && validate(r.path, d);
-    run.pathStates = pathStates(r.path, d);
-    plain.runs.push_back(run);
+    record(plain, run, r.path, d);
   });
 #ifdef REGRASP_HAVE_OMPL
   if (withOmpl)
@@ -355,10 +350,8 @@ int cmdBenchConnect(const std::vector<std::string>& argv, std::ostream& out, std
       const DrawnQuery& d = queries[i];
       // (c) OMPL's RRTConnect through the same checker.
       std::vector<VectorX> path;
-      Run run = solveOmpl(*scene, d.query, ctx, metric, settings, path);
-      run.valid = run.solved && validate(path, d);
-      run.pathStates = pathStates(path, d);
-      ompl.runs.push_back(run);
+      const Run run = solveOmpl(*scene, d.query, ctx, metric, settings, path);
+      record(ompl, run, path, d);
     });
 #endif
   for (std::size_t i = 0; i < queries.size(); ++i)
