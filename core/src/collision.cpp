@@ -956,8 +956,11 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   ++counters.checks;
   updateRobot(q);
   steps_ = std::max(0.0, cap);
-  absStep_ = step.cwiseAbs();
-  shrinks_.noalias() = world_.armRows * absStep_;
+  // A walk's checks share their motion's step: its shrinks are computed once.
+  if (absStep_.size() != step.size() || (step.cwiseAbs().array() != absStep_.array()).any()) {
+    absStep_ = step.cwiseAbs();
+    shrinks_.noalias() = world_.armRows * absStep_;
+  }
   step_ = &step;
   accelerations_ = false;
   local_ = steps_ > 0.0 && world_.localModel;
