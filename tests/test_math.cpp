@@ -25,9 +25,9 @@ TEST(Math, WrapAngle) {
   EXPECT_NEAR(wrapAngle(0.25), 0.25, 1e-15);
 }
 
-TEST(Math, ComposeIsTheProductExactly) {
-  // Its shortcut (b turns nothing) must give the very pose a * b does: certificates and
-  // checks depend on every bit of forward kinematics.
+TEST(Math, ComposeIntoIsTheProductExactly) {
+  // Its shortcut (b turns nothing) and its in-place product must give the very pose a * b
+  // does: certificates and checks depend on every bit of forward kinematics.
   std::mt19937_64 rng(19);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   int shortcuts = 0;
@@ -35,8 +35,10 @@ TEST(Math, ComposeIsTheProductExactly) {
     const Pose a = poseFromXyzRpy(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)));
     const Vec3 rpy = i % 2 ? Vec3(u(rng), u(rng), u(rng)) : Vec3::Zero();
     const Pose b = poseFromXyzRpy(Vec3(u(rng), u(rng), u(rng)), rpy);
-    shortcuts += b.linear() == Mat3::Identity();
-    EXPECT_TRUE((compose(a, b).matrix().array() == (a * b).matrix().array()).all()) << i;
+    shortcuts += turnsNothing(b);
+    Pose out = Pose::Identity();
+    composeInto(a, b, !turnsNothing(b), out);
+    EXPECT_TRUE((out.matrix().array() == (a * b).matrix().array()).all()) << i;
   }
   EXPECT_EQ(shortcuts, 200);
 }

@@ -447,7 +447,10 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   for (const auto& g : s.object.geometries)
     objectBodies.push_back({makeGeometry(g.shape), g.origin, g.shape.localBounds(), -1});
   for (auto* bodies : {&linkBodies, &obstacleBodies, &objectBodies})
-    for (Body& b : *bodies) b.capsule = boundingCapsule(*b.geometry, b.bounds);
+    for (Body& b : *bodies) {
+      b.capsule = boundingCapsule(*b.geometry, b.bounds);
+      b.originTurns = !turnsNothing(b.origin);
+    }
 
   // Self pairs: skip adjacent links, declared pairs, and links rigidly fixed to one another
   // (moved by exactly the same variables: their relative pose never changes).
@@ -604,9 +607,10 @@ CollisionContext::~CollisionContext() = default;
 void CollisionContext::updateRobot(const VectorX& q) {
   const Scene& s = world_.scene();
   forwardKinematics(s.robot, s.robotBase, q, kin_);
+  Pose t;
   for (std::size_t i = 0; i < world_.linkBodies.size(); ++i) {
     const auto& b = world_.linkBodies[i];
-    const Pose t = compose(kin_.linkPoses[b.owner], b.origin);
+    composeInto(kin_.linkPoses[b.owner], b.origin, b.originTurns, t);
     linkObjects_[i]->setTransform(t);
     linkWorldBounds_[i] = worldBox(t, b.bounds);
   }

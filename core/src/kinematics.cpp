@@ -24,14 +24,13 @@ double jointValue(const RobotModel& model, const VectorX& q, int ji, int depth =
   return j.variableCount == 1 ? q[j.firstVariable] : 0.0;
 }
 
-// k when `axis` is +-e_k exactly (URDF axes nearly always are), else -1.
-int principalAxis(const Vec3& axis) {
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(axis[k]) == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) return k;
-  return -1;
+// A planar joint's frame: its plane's normal is the z axis. FK needs it for every check, and
+// mobile bases move in the xy plane, where it is the identity (exactly what FromTwoVectors
+// gives, for a fraction of its cost).
+Mat3 planarFrame(const Joint& j) {
+  if (j.axis == Vec3::UnitZ()) return Mat3::Identity();
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix();
 }
-
-Mat3 planarFrame(const Joint& j) { return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix(); }
 
 Pose jointMotion(const Joint& j, const VectorX& q, double value) {
   Pose m = Pose::Identity();
@@ -70,15 +69,18 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
                              ? 0.0
                              : jointValue(model, q, static_cast<int>(ji));
     data.jointValues[static_cast<Eigen::Index>(ji)] = value;
-    const Pose& frame = data.jointFrames[ji] = compose(data.linkPoses[j.parentLink], j.origin);
+    Pose& frame = data.jointFrames[ji];
+    composeInto(data.linkPoses[j.parentLink], j.origin, j.originTurns, frame);
     Pose& child = data.linkPoses[j.childLink];
     // FK runs for every collision check: the common joints skip the general pose product.
     switch (j.type) {
-      case JointType::Fixed: child = frame; break;
+      // Composed again, not copied: a copy reads back in pairs what was just written in
+      // scalars, and waits on store forwarding (a fixed joint per link body on most robots).
+      case JointType::Fixed: composeInto(data.linkPoses[j.parentLink], j.origin, j.originTurns, child); break;
       case JointType::Revolute:
       case JointType::Continuous: {
         child.translation() = frame.translation();
-        const int k = principalAxis(j.axis);
+        const int k = j.principalAxis;
         if (k < 0) {
           child.linear().noalias() = frame.linear() * Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
           break;

@@ -370,6 +370,10 @@ void RobotModel::finalize() {
     Joint& j = joints_[ji];
     j.firstVariable = static_cast<int>(variables_.size());
     j.variableCount = 0;
+    j.originTurns = !turnsNothing(j.origin);
+    j.principalAxis = -1;
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(j.axis[k]) == 1.0 && j.axis[(k + 1) % 3] == 0.0 && j.axis[(k + 2) % 3] == 0.0) j.principalAxis = k;
     if (j.mimicJoint >= 0 || j.type == JointType::Fixed) continue;
     auto add = [&](const std::string& n, double lo, double hi, bool cont, bool angular) {
       Variable v;

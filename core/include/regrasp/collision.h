@@ -52,6 +52,7 @@ public:
     Eigen::AlignedBox3d bounds;   // local, in the geometry's own frame
     int owner = -1;               // link index, obstacle index, or -1 for the object
     Capsule capsule = {};         // contains the geometry: disjoint capsules, no contact
+    bool originTurns = true;      // origin's rotation is not the identity (composeInto)
   };
   std::vector<Body> linkBodies, obstacleBodies, objectBodies;
   std::vector<Pose> obstaclePoses;          // world pose of each obstacle body

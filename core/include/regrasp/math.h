@@ -12,16 +12,22 @@ using VectorX = Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// a * b with the rotation product skipped when b turns nothing (most URDF joint and geometry
-/// origins): the same pose, for a third of the arithmetic. Forward kinematics runs it per joint
-/// and per body for every collision check.
-inline Pose compose(const Pose& a, const Pose& b) {
-  if (b.linear() != Mat3::Identity()) return a * b;
-  Pose r;
-  r.linear() = a.linear();
-  r.translation() = a.linear() * b.translation() + a.translation();
-  r.makeAffine();
-  return r;
+/// True when p's rotation is exactly the identity (most URDF joint and geometry origins).
+inline bool turnsNothing(const Pose& p) { return p.linear() == Mat3::Identity(); }
+
+/// out = a * b, the rotation product skipped when `bTurns` is false (b's rotation is the
+/// identity, turnsNothing): the same pose, for a third of the arithmetic. Forward kinematics
+/// runs it per joint and per body for every collision check, with the flag computed once, and
+/// in place: a pose returned and then copied is written in scalars and read back in pairs,
+/// which waits on store forwarding.
+inline void composeInto(const Pose& a, const Pose& b, bool bTurns, Pose& out) {
+  if (bTurns)
+    out.linear().noalias() = a.linear() * b.linear();
+  else
+    out.linear() = a.linear();
+  out.translation().noalias() = a.linear() * b.translation();
+  out.translation() += a.translation();
+  out.makeAffine();
 }
 
 /// Pose from a translation and roll-pitch-yaw angles (URDF convention: R = Rz(y) Ry(p) Rx(r)).

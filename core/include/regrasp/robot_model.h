@@ -41,6 +41,9 @@ struct Joint {
   double mimicMultiplier = 1.0;
   double mimicOffset = 0.0;
   double lower = 0.0, upper = 0.0;  // of a mimic joint, for validation only
+  // Set by RobotModel from the above, for forward kinematics (which runs for every check):
+  bool originTurns = true;  // origin's rotation is not the identity
+  int principalAxis = -1;   // k when axis is +-e_k exactly (URDF axes nearly always are), else -1
 };
 
 struct Link {
