@@ -39,46 +39,40 @@ std::optional<CgcpConfig> ConnectionQuerySampler::draw(CollisionContext& ctx, in
   return std::nullopt;
 }
 
-std::optional<DrawnQuery> ConnectionQuerySampler::transit(CollisionContext& ctx, int attempts) {
+std::optional<DrawnQuery> ConnectionQuerySampler::pair(CollisionContext& ctx, DrawnQuery::Kind kind, int attempts) {
   const Scene& s = world_.scene();
+  const bool transit = kind == DrawnQuery::Kind::Transit;
   for (int a = 0; a < attempts; ++a) {
-    const int j = randomIndex(s.placements.size());
-    const VectorX qPlace = randomParams(s.placements[j].chain);
-    auto first = draw(ctx, randomIndex(s.grasps.size()), VectorX(), j, qPlace, true, 5);
+    // What the two ends share (a transit's placement, a transfer's grasp) is drawn once; the
+    // other domain anew for each end.
+    const int shared = randomIndex(transit ? s.placements.size() : s.grasps.size());
+    const VectorX params = randomParams(transit ? s.placements[shared].chain : s.grasps[shared].chain);
+    auto end = [&](int tries) {
+      return transit ? draw(ctx, randomIndex(s.grasps.size()), VectorX(), shared, params, true, tries)
+                     : draw(ctx, shared, params, randomIndex(s.placements.size()), VectorX(), false, tries);
+    };
+    auto first = end(5);
     if (!first) continue;
-    auto second = draw(ctx, randomIndex(s.grasps.size()), VectorX(), j, qPlace, true, attempts);
+    auto second = end(attempts);
     if (!second) continue;
     DrawnQuery d;
-    d.kind = DrawnQuery::Kind::Transit;
+    d.kind = kind;
     d.from = std::move(*first);
     d.to = std::move(*second);
     d.query.from = d.from.q;
     d.query.to = d.to.q;
-    d.query.object = placedState(s, d.from);
+    d.query.object = transit ? placedState(s, d.from) : graspedState(s, d.from);
     return d;
   }
   return std::nullopt;
 }
 
+std::optional<DrawnQuery> ConnectionQuerySampler::transit(CollisionContext& ctx, int attempts) {
+  return pair(ctx, DrawnQuery::Kind::Transit, attempts);
+}
+
 std::optional<DrawnQuery> ConnectionQuerySampler::transfer(CollisionContext& ctx, int attempts) {
-  const Scene& s = world_.scene();
-  for (int a = 0; a < attempts; ++a) {
-    const int i = randomIndex(s.grasps.size());
-    const VectorX qGrasp = randomParams(s.grasps[i].chain);
-    auto first = draw(ctx, i, qGrasp, randomIndex(s.placements.size()), VectorX(), false, 5);
-    if (!first) continue;
-    auto second = draw(ctx, i, qGrasp, randomIndex(s.placements.size()), VectorX(), false, attempts);
-    if (!second) continue;
-    DrawnQuery d;
-    d.kind = DrawnQuery::Kind::Transfer;
-    d.from = std::move(*first);
-    d.to = std::move(*second);
-    d.query.from = d.from.q;
-    d.query.to = d.to.q;
-    d.query.object = graspedState(s, d.from);
-    return d;
-  }
-  return std::nullopt;
+  return pair(ctx, DrawnQuery::Kind::Transfer, attempts);
 }
 
 }  // namespace regrasp

@@ -35,6 +35,8 @@ private:
   /// `object` (the query's state); empty parameter vectors are drawn anew at each attempt.
   std::optional<CgcpConfig> draw(CollisionContext& ctx, int grasp, const VectorX& qGrasp, int placement,
                                  const VectorX& qPlace, bool placed, int attempts);
+  /// Both kinds: two ends sharing a placement (transit) or a grasp (transfer).
+  std::optional<DrawnQuery> pair(CollisionContext& ctx, DrawnQuery::Kind kind, int attempts);
   VectorX randomParams(const VirtualChain& chain);
   int randomIndex(std::size_t count);
 
