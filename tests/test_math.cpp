@@ -35,9 +35,9 @@ TEST(Math, ComposeIntoIsTheProductExactly) {
     const Pose a = poseFromXyzRpy(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)));
     const Vec3 rpy = i % 2 ? Vec3(u(rng), u(rng), u(rng)) : Vec3::Zero();
     const Pose b = poseFromXyzRpy(Vec3(u(rng), u(rng), u(rng)), rpy);
-    shortcuts += turnsNothing(b);
+    shortcuts += !turns(b);
     Pose out = Pose::Identity();
-    composeInto(a, b, !turnsNothing(b), out);
+    composeInto(a, b, turns(b), out);
     EXPECT_TRUE((out.matrix().array() == (a * b).matrix().array()).all()) << i;
   }
   EXPECT_EQ(shortcuts, 200);

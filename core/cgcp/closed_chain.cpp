@@ -79,7 +79,7 @@ std::optional<PlanarBase> findPlanarBase(const Scene& scene, KinematicsData& kin
   base.joint = j;
   base.x = joint.firstVariable;
   base.plane = kin.jointFrames[static_cast<std::size_t>(j)];
-  base.plane.linear() = base.plane.linear() * Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), joint.axis).toRotationMatrix();
+  base.plane.linear() = base.plane.linear() * joint.planeFrame;
   const Pose& frame = kin.jointFrames[static_cast<std::size_t>(shoulder)];
   const Vec3 axis = (frame.linear() * model.joints()[static_cast<std::size_t>(shoulder)].axis).normalized();
   const double along = axis.dot(base.plane.linear().col(2));

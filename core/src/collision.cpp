@@ -449,7 +449,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   for (auto* bodies : {&linkBodies, &obstacleBodies, &objectBodies})
     for (Body& b : *bodies) {
       b.capsule = boundingCapsule(*b.geometry, b.bounds);
-      b.originTurns = !turnsNothing(b.origin);
+      b.originTurns = turns(b.origin);
     }
 
   // Self pairs: skip adjacent links, declared pairs, and links rigidly fixed to one another

@@ -24,14 +24,6 @@ double jointValue(const RobotModel& model, const VectorX& q, int ji, int depth =
   return j.variableCount == 1 ? q[j.firstVariable] : 0.0;
 }
 
-// A planar joint's frame: its plane's normal is the z axis. FK needs it for every check, and
-// mobile bases move in the xy plane, where it is the identity (exactly what FromTwoVectors
-// gives, for a fraction of its cost).
-Mat3 planarFrame(const Joint& j) {
-  if (j.axis == Vec3::UnitZ()) return Mat3::Identity();
-  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix();
-}
-
 Pose jointMotion(const Joint& j, const VectorX& q, double value) {
   Pose m = Pose::Identity();
   switch (j.type) {
@@ -41,7 +33,7 @@ Pose jointMotion(const Joint& j, const VectorX& q, double value) {
     case JointType::Prismatic: m.translation() = value * j.axis; break;
     case JointType::Planar: {
       const int v = j.firstVariable;
-      const Mat3 r = planarFrame(j);
+      const Mat3& r = j.planeFrame;
       m.translation() = r * Vec3(q[v], q[v + 1], 0.0);
       m.linear() = r * Eigen::AngleAxisd(q[v + 2], Vec3::UnitZ()).toRotationMatrix() * r.transpose();
       break;
@@ -141,7 +133,7 @@ void linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
       }
       case JointType::Prismatic: J.block<3, 1>(0, var) += scale * (f.linear() * j.axis); break;
       case JointType::Planar: {
-        const Mat3 r = f.linear() * planarFrame(j);
+        const Mat3 r = f.linear() * j.planeFrame;
         const Vec3 origin = data.linkPoses[j.childLink].translation();
         J.block<3, 1>(0, var) += r.col(0);
         J.block<3, 1>(0, var + 1) += r.col(1);
@@ -191,7 +183,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
         }
         case JointType::Prismatic: v += scale * dq[var] * (f.linear() * j.axis); break;
         case JointType::Planar: {
-          const Mat3 r = f.linear() * planarFrame(j);
+          const Mat3 r = f.linear() * j.planeFrame;
           v += dq[var] * r.col(0) + dq[var + 1] * r.col(1);  // the turn is about the child's origin
           w += dq[var + 2] * r.col(2);
           if (turns) (*turns)[ji] = dq[var + 2] * r.col(2);
@@ -239,7 +231,7 @@ bool linkAccelerations(const RobotModel& model, const KinematicsData& data, cons
           break;
         case JointType::Prismatic: a += 2.0 * w.cross(scale * dq[var] * (f.linear() * j.axis)); break;
         case JointType::Planar: {  // translation in the plane, then the turn about the child's origin
-          const Mat3 p = f.linear() * planarFrame(j);
+          const Mat3 p = f.linear() * j.planeFrame;
           a += 2.0 * w.cross(dq[var] * p.col(0) + dq[var + 1] * p.col(1));
           alpha += w.cross(dq[var + 2] * p.col(2));
           break;

@@ -12,11 +12,11 @@ using VectorX = Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// True when p's rotation is exactly the identity (most URDF joint and geometry origins).
-inline bool turnsNothing(const Pose& p) { return p.linear() == Mat3::Identity(); }
+/// False when p's rotation is exactly the identity (most URDF joint and geometry origins).
+inline bool turns(const Pose& p) { return p.linear() != Mat3::Identity(); }
 
 /// out = a * b, the rotation product skipped when `bTurns` is false (b's rotation is the
-/// identity, turnsNothing): the same pose, for a third of the arithmetic. Forward kinematics
+/// identity, !turns(b)): the same pose, for a third of the arithmetic. Forward kinematics
 /// runs it per joint and per body for every collision check, with the flag computed once, and
 /// in place: a pose returned and then copied is written in scalars and read back in pairs,
 /// which waits on store forwarding.

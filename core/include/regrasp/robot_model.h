@@ -44,6 +44,7 @@ struct Joint {
   // Set by RobotModel from the above, for forward kinematics (which runs for every check):
   bool originTurns = true;  // origin's rotation is not the identity
   int principalAxis = -1;   // k when axis is +-e_k exactly (URDF axes nearly always are), else -1
+  Mat3 planeFrame = Mat3::Identity();  // a planar joint's frame: its z axis is `axis`, the plane's normal
 };
 
 struct Link {
