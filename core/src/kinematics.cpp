@@ -160,8 +160,12 @@ void linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
                     std::vector<Vec3>& linear, std::vector<Vec3>* turns) {
   const auto& joints = model.joints();
-  angular.assign(model.links().size(), Vec3::Zero());
-  linear.assign(model.links().size(), Vec3::Zero());
+  // Every link but the root (link 0, which stands still) is written by its parent joint before
+  // any child reads it: only the root needs zeros (the assign was 1.7 % of a Cage query).
+  angular.resize(model.links().size());
+  linear.resize(model.links().size());
+  angular[0].setZero();
+  linear[0].setZero();
   if (turns) turns->assign(joints.size(), Vec3::Zero());
   for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
     const Joint& j = joints[ji];
@@ -209,8 +213,10 @@ bool linkAccelerations(const RobotModel& model, const KinematicsData& data, cons
   const auto& joints = model.joints();
   if (std::any_of(joints.begin(), joints.end(), [](const Joint& j) { return j.type == JointType::Floating; }))
     return false;
-  angularAcc.assign(model.links().size(), Vec3::Zero());
-  linearAcc.assign(model.links().size(), Vec3::Zero());
+  angularAcc.resize(model.links().size());  // as in linkVelocities: only the root needs zeros
+  linearAcc.resize(model.links().size());
+  angularAcc[0].setZero();
+  linearAcc[0].setZero();
   for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
     const Joint& j = joints[ji];
     // The child's origin is carried by the parent's rotation; a joint's axis and translation
