@@ -224,13 +224,17 @@ int BisectionWalk::reach(double steps) {
 }
 
 void BisectionWalk::certify(CollisionContext& ctx, int first, int last) {
-  for (int j = std::max(1, first); j <= std::min(n_ - 1, last); ++j) {
-    char& st = state_[static_cast<std::size_t>(j)];
-    if (st != kUnknown) continue;
-    st = kCertified;
-    --unknown_;
-    ++ctx.counters.certifiedStates;
+  first = std::max(1, first);
+  last = std::min(n_ - 1, last);
+  // Branch-free, so that it vectorises: a certificate covers up to 64 states.
+  int fresh = 0;
+  for (char *p = state_.data() + first, *end = state_.data() + last + 1; p < end; ++p) {
+    const bool unknown = *p == kUnknown;
+    fresh += unknown;
+    *p = unknown ? kCertified : *p;
   }
+  unknown_ -= fresh;
+  ctx.counters.certifiedStates += static_cast<std::uint64_t>(fresh);
 }
 
 bool segmentValid(CollisionContext& ctx, const MotionMetric& metric, const VectorX& a, const VectorX& b,
