@@ -374,11 +374,9 @@ void RobotModel::finalize() {
     j.principalAxis = -1;
     for (int k = 0; k < 3; ++k)
       if (std::abs(j.axis[k]) == 1.0 && j.axis[(k + 1) % 3] == 0.0 && j.axis[(k + 2) % 3] == 0.0) j.principalAxis = k;
-    // Mobile bases move in the xy plane, where the frame is the identity (exactly what
-    // FromTwoVectors gives, for a fraction of its cost).
-    j.planeFrame = j.type != JointType::Planar || j.axis == Vec3::UnitZ()
-                       ? Mat3::Identity()
-                       : Mat3(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix());
+    j.planeFrame = j.type == JointType::Planar
+                       ? Mat3(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix())
+                       : Mat3::Identity();
     if (j.mimicJoint >= 0 || j.type == JointType::Fixed) continue;
     auto add = [&](const std::string& n, double lo, double hi, bool cont, bool angular) {
       Variable v;
