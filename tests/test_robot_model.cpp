@@ -80,6 +80,27 @@ TEST(RobotModel, PlanarBaseFromScene) {
   EXPECT_EQ(m.variables()[3].name, "j1");
 }
 
+TEST(RobotModel, FloatingJointIsFlaggedAndHasNoLocalModel) {
+  RobotModel fixed = RobotModel::fromUrdfString(kTinyUrdf, "tiny.urdf", {});
+  EXPECT_FALSE(fixed.hasFloatingJoint());
+  fixed.addPlanarBase(-1, 1, -2, 2);  // planar, not floating
+  EXPECT_FALSE(fixed.hasFloatingJoint());
+  const std::string urdf = R"(<robot name="f"><link name="a"/>
+    <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint><link name="b"/></robot>)";
+  RobotModel m = RobotModel::fromUrdfString(urdf, "f.urdf", {});
+  ASSERT_EQ(m.dof(), 6);
+  EXPECT_TRUE(m.hasFloatingJoint());
+  // Euler-angle rates make no straight line: linkAccelerations says so and sets nothing.
+  KinematicsData d(m);
+  const VectorX q = VectorX::Zero(6), dq = VectorX::Ones(6);
+  forwardKinematics(m, Pose::Identity(), q, d);
+  std::vector<Vec3> angular, linear, angularAcc, linearAcc;
+  linkVelocities(m, d, dq, angular, linear);
+  EXPECT_FALSE(linkAccelerations(m, d, dq, angular, angularAcc, linearAcc));
+  EXPECT_TRUE(angularAcc.empty());
+  EXPECT_TRUE(linearAcc.empty());
+}
+
 TEST(RobotModel, SyntaxErrorNamesTheLine) {
   try {
     RobotModel::fromUrdfString("<robot name='x'>\n<link name='a'>\n</robot>", "broken.urdf", {});

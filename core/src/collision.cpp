@@ -503,7 +503,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const Scene> scene) : scene_(std:
   for (const auto& [i, j] : selfPairs) selfFrames.push_back(bestPair(frames[i], frames[j]));
   // The local model: every link against the world (the root link never moves), each self pair
   // and each link against the held object (rigid with the tool's link) where one side moves.
-  localModel = std::none_of(m.joints().begin(), m.joints().end(), [](const Joint& j) { return j.type == JointType::Floating; });
+  localModel = !m.hasFloatingJoint();
   for (std::size_t i = 0; i < linkBodies.size(); ++i) {
     LocalMotion world, held;
     world.moving = oneSidedMotion(m, 0, envFrame[i].link, world.rotations, world.turning);

@@ -158,7 +158,7 @@ void linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
 }
 
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
-                    std::vector<Vec3>& linear, std::vector<Vec3>* turns) {
+                    std::vector<Vec3>& linear, std::vector<Vec3>* jointTurns) {
   const auto& joints = model.joints();
   // Every link but the root (link 0, which stands still) is written by its parent joint before
   // any child reads it: only the root needs zeros (the assign was 1.7 % of a Cage query).
@@ -166,7 +166,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
   linear.resize(model.links().size());
   angular[0].setZero();
   linear[0].setZero();
-  if (turns) turns->assign(joints.size(), Vec3::Zero());
+  if (jointTurns) jointTurns->assign(joints.size(), Vec3::Zero());
   for (std::size_t ji = 0; ji < joints.size(); ++ji) {  // parents before children, as in FK
     const Joint& j = joints[ji];
     const Vec3 origin = data.linkPoses[j.childLink].translation();
@@ -182,7 +182,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
           const Vec3 axis = scale * dq[var] * (f.linear() * j.axis);
           w += axis;
           v += axis.cross(origin - f.translation());
-          if (turns) (*turns)[ji] = axis;
+          if (jointTurns) (*jointTurns)[ji] = axis;
           break;
         }
         case JointType::Prismatic: v += scale * dq[var] * (f.linear() * j.axis); break;
@@ -190,7 +190,7 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
           const Mat3 r = f.linear() * j.planeFrame;
           v += dq[var] * r.col(0) + dq[var + 1] * r.col(1);  // the turn is about the child's origin
           w += dq[var + 2] * r.col(2);
-          if (turns) (*turns)[ji] = dq[var + 2] * r.col(2);
+          if (jointTurns) (*jointTurns)[ji] = dq[var + 2] * r.col(2);
           break;
         }
         case JointType::Floating: {
@@ -210,9 +210,8 @@ void linkVelocities(const RobotModel& model, const KinematicsData& data, const V
 
 bool linkAccelerations(const RobotModel& model, const KinematicsData& data, const VectorX& dq,
                        const std::vector<Vec3>& angular, std::vector<Vec3>& angularAcc, std::vector<Vec3>& linearAcc) {
+  if (model.hasFloatingJoint()) return false;
   const auto& joints = model.joints();
-  if (std::any_of(joints.begin(), joints.end(), [](const Joint& j) { return j.type == JointType::Floating; }))
-    return false;
   angularAcc.resize(model.links().size());  // as in linkVelocities: only the root needs zeros
   linearAcc.resize(model.links().size());
   angularAcc[0].setZero();

@@ -366,6 +366,7 @@ void RobotModel::setBounds(int variable, double lower, double upper) {
 
 void RobotModel::finalize() {
   variables_.clear();
+  hasFloating_ = false;
   for (std::size_t ji = 0; ji < joints_.size(); ++ji) {
     Joint& j = joints_[ji];
     j.firstVariable = static_cast<int>(variables_.size());
@@ -401,6 +402,7 @@ void RobotModel::finalize() {
         break;
       }
       case JointType::Floating:
+        hasFloating_ = true;
         add(j.name + "_x", -10, 10, false, false);
         add(j.name + "_y", -10, 10, false, false);
         add(j.name + "_z", -10, 10, false, false);

@@ -30,10 +30,10 @@ void linkJacobian(const RobotModel& model, const KinematicsData& data, int link,
 
 /// Velocity of every link for the joint-space velocity dq (world frame): `angular[l]` and the
 /// velocity `linear[l]` of the link frame's origin. Requires forwardKinematics first; the same
-/// columns as linkJacobian, summed down the tree in one pass. `turns` (when given) receives per
+/// columns as linkJacobian, summed down the tree in one pass. `jointTurns` (when given) receives per
 /// joint the rotation it adds (zero for a joint that does not turn its child).
 void linkVelocities(const RobotModel& model, const KinematicsData& data, const VectorX& dq, std::vector<Vec3>& angular,
-                    std::vector<Vec3>& linear, std::vector<Vec3>* turns = nullptr);
+                    std::vector<Vec3>& linear, std::vector<Vec3>* jointTurns = nullptr);
 
 /// Acceleration of every link along the joint-space line q + t dq at t = 0 (world frame, the
 /// joint rates constant): `angularAcc[l]` and the acceleration `linearAcc[l]` of the link frame's

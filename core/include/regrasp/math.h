@@ -12,7 +12,7 @@ using VectorX = Eigen::VectorXd;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// False when p's rotation is exactly the identity (most URDF joint and geometry origins).
+/// True unless p's rotation is exactly the identity (as most URDF joint and geometry origins are).
 inline bool turns(const Pose& p) { return p.linear() != Mat3::Identity(); }
 
 /// out = a * b, the rotation product skipped when `bTurns` is false (b's rotation is the

@@ -95,6 +95,8 @@ public:
   const std::vector<int>& chainVariables(int link) const { return chainVariables_[static_cast<std::size_t>(link)]; }
   /// Links whose poses change with variable v (the subtree below its joint).
   bool linkMovesWith(int link, int variable) const;
+  /// Some joint is floating (its Euler-angle rates make no straight line: no local model).
+  bool hasFloatingJoint() const { return hasFloating_; }
   /// The variable that ultimately drives 1-DoF joint `joint` through mimic chains, and the
   /// product of their multipliers; {-1, 0} for joints driven by no single variable.
   std::pair<int, double> mimicSource(int joint) const;
@@ -125,6 +127,7 @@ private:
   std::vector<std::vector<bool>> movesWith_;  // [link][variable]
   std::vector<std::vector<int>> chainVariables_;  // [link]: the variables it moves with, in order
   std::array<double, 4> planarBounds_{0, 0, 0, 0};  // of a base added by addPlanarBase
+  bool hasFloating_ = false;
 };
 
 }  // namespace regrasp
