@@ -260,9 +260,14 @@ void connectComponents(CollisionContext& ctx, const MotionMetric& motion, const 
                        StaticRoadmap& roadmap, std::mt19937_64& rng, const StopCondition& stop) {
   const RobotModel& model = ctx.scene().robot;
   const StateValidity state = [&](const VectorX& q) { return ctx.robotValid(q); };
-  std::vector<Eigen::AlignedBox3d> scratch(ctx.world().linkBodies.size());
+  // The same states as robotStates walks, without its sweep: only the path found needs one
+  // (addPath), and the forward kinematics of every certified state of every motion RRT-Connect
+  // tried was 12 % of a MobM run (seed 11).
+  SegmentCheck check;
+  check.step = options.step;
+  check.scope = CheckScope::RobotOnly;
   const EdgeValidity edge = [&](const VectorX& a, const VectorX& b) {
-    return robotStates(ctx, a, b, motion.steps(a, b, options.step, false), scratch);
+    return segmentValid(ctx, motion, a, b, ObjectState::absent(), check);
   };
   std::set<std::pair<int, int>> tried;  // (component's first node, largest component's first node)
   for (bool merged = true; merged && !stop();) {
