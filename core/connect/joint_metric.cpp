@@ -1,5 +1,6 @@
 #include "regrasp/connect/joint_metric.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -21,15 +22,19 @@ JointMetric::JointMetric(const RobotModel& model, const VectorX& weights) : weig
 }
 
 double JointMetric::distance(const VectorX& a, const VectorX& b) const {
+  // The nearest-neighbour searches' inner loop (7 % of a MobM run): raw pointers, and the wrap
+  // as a min (2 pi - d is exact for d in (pi, 2 pi), so it is the same number as the branch).
+  const double *pa = a.data(), *pb = b.data(), *w = weights_.data();
+  const char* wraps = continuous_.data();
   double sum = 0.0;
   const int n = static_cast<int>(weights_.size());
   for (int i = 0; i < n; ++i) {
-    double d = std::abs(b[i] - a[i]);
-    if (continuous_[i]) {
+    double d = std::abs(pb[i] - pa[i]);
+    if (wraps[i]) {
       if (d >= 2.0 * kPi) d = std::fmod(d, 2.0 * kPi);  // rare, and fmod costs as much as the rest
-      if (d > kPi) d = 2.0 * kPi - d;
+      d = std::min(d, 2.0 * kPi - d);
     }
-    d *= weights_[i];
+    d *= w[i];
     sum += d * d;
   }
   return std::sqrt(sum);

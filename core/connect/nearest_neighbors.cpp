@@ -91,9 +91,14 @@ int NearestNeighbors::build(int begin, int end) {
 
 template <typename Visit>
 void NearestNeighbors::search(const VectorX& q, double& tau, Visit&& visit) const {
-  // Depth-first, nearer side first. Each stacked subtree carries a lower bound of the
-  // distance from q to any of its points (triangle inequality about the vantage point); it
-  // is skipped when that bound already exceeds the current k-th best distance tau.
+  // The unindexed tail, then the tree depth-first, nearer side first. Each stacked subtree
+  // carries a lower bound of the distance from q to any of its points (triangle inequality
+  // about the vantage point); it is skipped when that bound already exceeds the current k-th
+  // best distance tau.
+  for (int i = indexed_; i < size(); ++i) {
+    ++evaluations_;
+    visit(metric_.distance(q, points_[i]), i);
+  }
   std::vector<std::pair<int, double>> stack;
   if (root_ >= 0) stack.emplace_back(root_, 0.0);
   while (!stack.empty()) {
@@ -126,15 +131,10 @@ std::vector<std::pair<double, int>> NearestNeighbors::kNearest(const VectorX& q,
   if (k <= 0 || points_.empty()) return out;
   KBest best{k, {}};
   double tau = std::numeric_limits<double>::infinity();
-  auto visit = [&](double d, int index) {
+  search(q, tau, [&](double d, int index) {
     best.offer(d, index);
     tau = best.bound();
-  };
-  for (int i = indexed_; i < size(); ++i) {
-    ++evaluations_;
-    visit(metric_.distance(q, points_[i]), i);
-  }
-  search(q, tau, visit);
+  });
   out.reserve(best.heap.size());
   while (!best.heap.empty()) {
     out.emplace_back(best.heap.top().first, ids_[best.heap.top().second]);
@@ -145,10 +145,18 @@ std::vector<std::pair<double, int>> NearestNeighbors::kNearest(const VectorX& q,
 }
 
 int NearestNeighbors::nearest(const VectorX& q, double* distance) const {
-  auto k = kNearest(q, 1);
-  if (k.empty()) return -1;
-  if (distance) *distance = k[0].first;
-  return k[0].second;
+  // kNearest(q, 1) without its heap and result vector: RRT-Connect asks this once per extension.
+  int best = -1;
+  double tau = std::numeric_limits<double>::infinity();
+  search(q, tau, [&](double d, int index) {
+    if (best < 0 || d < tau) {
+      best = index;
+      tau = d;
+    }
+  });
+  if (best < 0) return -1;
+  if (distance) *distance = tau;
+  return ids_[best];
 }
 
 }  // namespace regrasp

@@ -59,10 +59,15 @@ public:
 
   const JointMetric& metric() const { return metric_; }
 
-  // EXTEND: steps at most `range` from the nearest node towards `target`.
-  Extend extend(Tree& tree, const VectorX& target, int& added) {
-    double d = 0.0;
-    const int near = tree.index.nearest(target, &d);
+  // EXTEND: steps at most `range` from the nearest node towards `target`. `hint` (when >= 0)
+  // is a node that is the nearest if it lies closer than `bound`, a distance no other node is
+  // closer than: CONNECT's last node, which stepped towards the same target from the nearest.
+  // The tree is then not searched (half of MobM's nearest-neighbour queries).
+  Extend extend(Tree& tree, const VectorX& target, int& added, int hint = -1,
+                double bound = 0.0, double* nearDistance = nullptr) {
+    double d = hint >= 0 ? metric_.distance(tree.nodes[hint], target) : 0.0;
+    const int near = hint >= 0 && d < bound ? hint : tree.index.nearest(target, &d);
+    if (nearDistance) *nearDistance = d;
     const VectorX& from = tree.nodes[near];
     const bool reach = d <= request_.range;
     VectorX q = reach ? target : model_.interpolate(from, target, request_.range / d);
@@ -132,9 +137,10 @@ RrtConnectResult rrtConnect(const RobotModel& model, const RrtConnectRequest& re
       const VectorX& q = a->nodes[newA];
       Extend e = Extend::Advanced;
       int newB = -1;
+      double bound = 0.0;  // the distance from q of the nearest node before newB was added
       while (e == Extend::Advanced) {
         if (stop()) return stopped();
-        e = solver.extend(*b, q, newB);
+        e = solver.extend(*b, q, newB, newB, bound, &bound);
       }
       if (e == Extend::Reached) {
         // newB duplicates newA's configuration: join the two branches without repeating it.
