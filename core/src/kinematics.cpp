@@ -61,14 +61,17 @@ void forwardKinematics(const RobotModel& model, const Pose& base, const VectorX&
                              ? 0.0
                              : jointValue(model, q, static_cast<int>(ji));
     data.jointValues[static_cast<Eigen::Index>(ji)] = value;
+    Pose& child = data.linkPoses[j.childLink];
+    // A fixed joint's frame is its child's pose, and nothing reads the frames of fixed joints
+    // (rates and Jacobians have no column for them): half the mobile arm's joints are fixed.
+    if (j.type == JointType::Fixed) {
+      composeInto(data.linkPoses[j.parentLink], j.origin, j.originTurns, child);
+      continue;
+    }
     Pose& frame = data.jointFrames[ji];
     composeInto(data.linkPoses[j.parentLink], j.origin, j.originTurns, frame);
-    Pose& child = data.linkPoses[j.childLink];
     // FK runs for every collision check: the common joints skip the general pose product.
     switch (j.type) {
-      // Composed again, not copied: the copy read back in pairs what composeInto had just
-      // written in scalars, and perf put 18 % of FK's samples on it (tool and flange frames).
-      case JointType::Fixed: composeInto(data.linkPoses[j.parentLink], j.origin, j.originTurns, child); break;
       case JointType::Revolute:
       case JointType::Continuous: {
         child.translation() = frame.translation();

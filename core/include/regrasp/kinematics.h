@@ -11,7 +11,8 @@ namespace regrasp {
 struct KinematicsData {
   explicit KinematicsData(const RobotModel& model);
   std::vector<Pose> linkPoses;   // world frame, indexed like model.links()
-  std::vector<Pose> jointFrames; // world pose of each joint frame (after origin, before motion)
+  std::vector<Pose> jointFrames; // world pose of each moving joint's frame (after origin, before
+                                 // motion); a fixed joint's entry is not kept (its child's pose is it)
   VectorX jointValues;           // scalar value of each 1-DoF joint incl. mimics (internal)
 };
 
