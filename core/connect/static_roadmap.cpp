@@ -207,10 +207,12 @@ bool robotStates(CollisionContext& ctx, const VectorX& a, const VectorX& b, int 
   const Scene& scene = ctx.scene();
   const RobotModel& model = scene.robot;
   const CollisionWorld& world = ctx.world();
+  Pose t;
   auto extend = [&](const KinematicsData& kin) {
     for (std::size_t i = 0; i < world.linkBodies.size(); ++i) {
       const auto& body = world.linkBodies[i];
-      sweep[i].extend(worldAabb(kin.linkPoses[body.owner] * body.origin, body.bounds, kSweepMargin));
+      composeInto(kin.linkPoses[body.owner], body.origin, body.originTurns, t);  // as the checker places it
+      sweep[i].extend(worldAabb(t, body.bounds, kSweepMargin));
     }
   };
   BisectionWalk walk(model, a, b, n);
