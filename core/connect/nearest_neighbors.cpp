@@ -94,11 +94,10 @@ void NearestNeighbors::search(const VectorX& q, double& tau, Visit&& visit) cons
   // The unindexed tail, then the tree depth-first, nearer side first. Each stacked subtree
   // carries a lower bound of the distance from q to any of its points (triangle inequality
   // about the vantage point); it is skipped when that bound already exceeds the current k-th
-  // best distance tau. Tail and bucket points stop their sums once above tau (distanceWithin):
-  // only vantage points, whose distances steer the descent, need theirs whatever they are.
+  // best distance tau.
   for (int i = indexed_; i < size(); ++i) {
     ++evaluations_;
-    visit(metric_.distanceWithin(q, points_[i], tau), i);
+    visit(metric_.distance(q, points_[i]), i);
   }
   std::vector<std::pair<int, double>> stack;
   if (root_ >= 0) stack.emplace_back(root_, 0.0);
@@ -110,7 +109,7 @@ void NearestNeighbors::search(const VectorX& q, double& tau, Visit&& visit) cons
     if (n.point < 0) {
       for (int i = n.bucketBegin; i < n.bucketEnd; ++i) {
         ++evaluations_;
-        visit(metric_.distanceWithin(q, points_[order_[i]], tau), order_[i]);
+        visit(metric_.distance(q, points_[order_[i]]), order_[i]);
       }
       continue;
     }

@@ -2,8 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 #include <random>
 
 #include "regrasp/connect/nearest_neighbors.h"
@@ -43,22 +41,6 @@ TEST(JointMetric, WrapsContinuousJointsOnly) {
   b << 0.0, -1.5, 0.4;  // revolute: no wrap
   EXPECT_NEAR(metric.distance(a, b), std::hypot(3.0, 0.9), 1e-12);
   EXPECT_NEAR(JointMetric(robot).distance(a, b), robot.distance(a, b), 1e-12);
-}
-
-TEST(JointMetric, DistanceWithinIsExactUpToItsBound) {
-  const RobotModel robot = mixedRobot();
-  const JointMetric metric(robot, Eigen::Vector3d(2.0, 1.0, 3.0));
-  std::mt19937_64 rng(7);
-  for (int t = 0; t < 2000; ++t) {
-    const VectorX a = sampleUniform(robot, rng), b = sampleUniform(robot, rng);
-    const double d = metric.distance(a, b);
-    EXPECT_EQ(metric.distanceWithin(a, b, std::numeric_limits<double>::infinity()), d);
-    EXPECT_EQ(metric.distanceWithin(a, b, d), d);  // a bound met exactly is no excess
-    EXPECT_EQ(metric.distanceWithin(a, b, std::nextafter(d, 10.0)), d);
-    const double below = std::nextafter(d, 0.0);
-    EXPECT_GT(metric.distanceWithin(a, b, below), below);
-    EXPECT_GT(metric.distanceWithin(a, b, 0.25 * d), 0.25 * d);
-  }
 }
 
 TEST(JointMetric, RejectsBadWeights) {

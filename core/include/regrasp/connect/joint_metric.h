@@ -18,9 +18,6 @@ public:
   JointMetric(const RobotModel& model, const VectorX& weights);
 
   double distance(const VectorX& a, const VectorX& b) const;
-  /// distance(a, b), the same number, when it is at most `bound`; otherwise some value above
-  /// `bound`, found as soon as the partial sum shows it (nearest-neighbour scans).
-  double distanceWithin(const VectorX& a, const VectorX& b, double bound) const;
   int dimension() const { return static_cast<int>(weights_.size()); }
   const VectorX& weights() const { return weights_; }
 
