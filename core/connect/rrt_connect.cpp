@@ -62,7 +62,7 @@ public:
   // EXTEND: steps at most `range` from the nearest node towards `target`. `hint` (when >= 0)
   // is a node that is the nearest if it lies closer than `bound`, a distance no other node is
   // closer than: CONNECT's last node, which stepped towards the same target from the nearest.
-  // The tree is then not searched (half of MobM's nearest-neighbour queries).
+  // The tree is then not searched again for the target it was just searched for.
   Extend extend(Tree& tree, const VectorX& target, int& added, int hint = -1,
                 double bound = 0.0, double* nearDistance = nullptr) {
     double d = hint >= 0 ? metric_.distance(tree.nodes[hint], target) : 0.0;
