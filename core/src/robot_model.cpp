@@ -378,6 +378,7 @@ void RobotModel::finalize() {
     j.planeFrame = j.type == JointType::Planar
                        ? Mat3(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), j.axis).toRotationMatrix())
                        : Mat3::Identity();
+    hasFloating_ = hasFloating_ || j.type == JointType::Floating;  // mimic or not, as documented
     if (j.mimicJoint >= 0 || j.type == JointType::Fixed) continue;
     auto add = [&](const std::string& n, double lo, double hi, bool cont, bool angular) {
       Variable v;
@@ -402,7 +403,6 @@ void RobotModel::finalize() {
         break;
       }
       case JointType::Floating:
-        hasFloating_ = true;
         add(j.name + "_x", -10, 10, false, false);
         add(j.name + "_y", -10, 10, false, false);
         add(j.name + "_z", -10, 10, false, false);
