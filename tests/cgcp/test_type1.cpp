@@ -217,6 +217,7 @@ TEST(Type1OnMobileBase, TheShoulderKeepsItsDistanceFromTheMovingTarget) {
   int tested = 0, states = 0;
   for (int draw = 0; draw < 4000 && tested < 40; ++draw) {
     for (const CgcpConfig& b : sampler.sample(ctx, rng)) {
+      if (tested == 40) break;  // a draw can close several branches
       CgcpConfig& a = previous[static_cast<std::size_t>(b.grasp * scene->placements.size() + b.placement)];
       if (a.grasp < 0) {
         a = b;

@@ -76,7 +76,6 @@ struct IkRequest {
 
 struct IkResult {
   std::vector<VectorX> solutions;
-  int iterations = 0;
   double bestResidual = 0.0;
   bool ok() const { return !solutions.empty(); }
 };
