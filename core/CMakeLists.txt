@@ -5,6 +5,7 @@ set(REGRASP_CORE_SOURCES
   src/geometry.cpp
   src/robot_model.cpp
   src/kinematics.cpp
+  src/analytic_ik.cpp
   src/domains.cpp
   src/scene.cpp
   src/collision.cpp

@@ -20,6 +20,7 @@ regrasp_test(test_foundation
   test_math.cpp
   test_robot_model.cpp
   test_kinematics.cpp
+  test_analytic_ik.cpp
   test_scene.cpp
   test_collision.cpp
   test_certificates.cpp

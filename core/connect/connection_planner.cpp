@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "regrasp/analytic_ik.h"
 #include "regrasp/connect/validity.h"
 #include "regrasp/kinematics.h"
 
@@ -85,6 +86,8 @@ struct ConnectionPlanner::Impl {
   const ConnectionQuery* query = nullptr;
   CollisionContext* ctx = nullptr;
   KinematicsData kin{world.scene().robot};
+  // Closed-form IK for the escapes when the arm allows it (exact, and a fraction of the cost).
+  const std::optional<UrArmIk> armIk = UrArmIk::detect(world.scene().robot, world.scene().endEffector);
   // Query vertices after the roadmap nodes: start, goal, and the escape configurations of
   // each (absent ones have no edges).
   static constexpr int kQueryVertices = 4;
@@ -182,25 +185,31 @@ struct ConnectionPlanner::Impl {
 
   /// The configuration `escapeDistance` away from q that leaves the object: the tool backed
   /// out along its own -z (approach) axis when the object rests (the query ends are grasps of
-  /// it), lifted along world +z when it is held (it rests on a support at the ends). IK is
-  /// continued from q, so it stays on q's branch; nullopt when it does not converge.
+  /// it), lifted along world +z when it is held (it rests on a support at the ends). It stays on
+  /// q's IK branch; nullopt when there is none within the bounds.
   std::optional<VectorX> escape(const VectorX& q) {
     const ObjectState& object = query->object;
     if (query->escapeDistance <= 0.0 || object.kind == ObjectState::Kind::Absent) return std::nullopt;
     const Scene& s = world.scene();
     forwardKinematics(s.robot, s.robotBase, q, kin);
     const Pose tool = kin.linkPoses[s.endEffector] * s.tool;
+    const Pose target = object.kind == ObjectState::Kind::Placed
+                            ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
+                            : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    VectorX out = q;
+    // A UR-type arm has it in closed form: the solution nearest q.
+    if (armIk) {
+      if (!armIk->solveNearest(s.robot, s.robotBase, s.tool, target, out)) return std::nullopt;
+      return out;
+    }
     IkRequest request;
     request.link = s.endEffector;
     request.tip = s.tool;
-    request.target = object.kind == ObjectState::Kind::Placed
-                         ? tool * Eigen::Translation3d(0.0, 0.0, -query->escapeDistance)
-                         : Eigen::Translation3d(0.0, 0.0, query->escapeDistance) * tool;
+    request.target = target;
     // Any configuration about escapeDistance away serves (the route through it is checked), so
-    // IK stops within 2 mm: one or two iterations from q.
+    // IK continued from q stops within 2 mm: one or two iterations.
     request.maxIterations = 50;
     request.tolerance = 2e-3;
-    VectorX out = q;
     if (!solveIkLocal(s.robot, s.robotBase, request, out, kin, nullptr, true) || !s.robot.withinBounds(out))
       return std::nullopt;
     return out;
