@@ -325,9 +325,22 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
 namespace {
 
 // Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
-// length (the separation along the unit axis): visit(separation, axis in A's frame) for each of
-// the 15 axes. Edge pairs that are nearly parallel are skipped: their axis is ill-defined, and a
-// skipped axis only loosens the bound.
+// length (the separation along the unit axis): visit(separation, axis) for each of the 15 axes,
+// `axis()` giving the unit axis in A's frame. Edge pairs that are nearly parallel are skipped:
+// their axis is ill-defined, and a skipped axis only loosens the bound. The nine edge pairs are
+// written out (edgeAxis) because this runs for every pending pair of a certified check.
+template <int I, int J, class Visit>
+inline void edgeAxis(const Vec3& ea, const Vec3& eb, const Eigen::Matrix3d& R, const Eigen::Matrix3d& absR, const Vec3& t,
+                     Visit& visit) {
+  constexpr int i1 = (I + 1) % 3, i2 = (I + 2) % 3, j1 = (J + 1) % 3, j2 = (J + 2) % 3;
+  const double length = std::sqrt(std::max(0.0, 1.0 - R(I, J) * R(I, J)));
+  if (length < 1e-6) return;
+  const double ra = ea[i1] * absR(i2, J) + ea[i2] * absR(i1, J);
+  const double rb = eb[j1] * absR(I, j2) + eb[j2] * absR(I, j1);
+  visit((std::abs(t[i2] * R(i1, J) - t[i1] * R(i2, J)) - (ra + rb)) / length,
+        [&] { return Vec3(Vec3::Unit(I).cross(R.col(J)) / length); });
+}
+
 template <class Visit>
 void forEachSeparatingAxis(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::AlignedBox3d& b, const Pose& tb,
                            Visit&& visit) {
@@ -335,20 +348,18 @@ void forEachSeparatingAxis(const Eigen::AlignedBox3d& a, const Pose& ta, const E
   const Eigen::Matrix3d R = ta.linear().transpose() * tb.linear();
   const Vec3 t = ta.linear().transpose() * (tb * b.center() - ta * a.center());
   const Eigen::Matrix3d absR = R.cwiseAbs();
-  for (int i = 0; i < 3; ++i) visit(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), Vec3::Unit(i));
-  for (int j = 0; j < 3; ++j) visit(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), Vec3(R.col(j)));
-  for (int i = 0; i < 3; ++i) {
-    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-    for (int j = 0; j < 3; ++j) {
-      const double length = std::sqrt(std::max(0.0, 1.0 - R(i, j) * R(i, j)));
-      if (length < 1e-6) continue;
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double ra = ea[i1] * absR(i2, j) + ea[i2] * absR(i1, j);
-      const double rb = eb[j1] * absR(i, j2) + eb[j2] * absR(i, j1);
-      visit((std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - (ra + rb)) / length,
-            Vec3(Vec3::Unit(i).cross(R.col(j)) / length));
-    }
-  }
+  for (int i = 0; i < 3; ++i) visit(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), [i] { return Vec3(Vec3::Unit(i)); });
+  for (int j = 0; j < 3; ++j)
+    visit(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), [&R, j] { return Vec3(R.col(j)); });
+  edgeAxis<0, 0>(ea, eb, R, absR, t, visit);
+  edgeAxis<0, 1>(ea, eb, R, absR, t, visit);
+  edgeAxis<0, 2>(ea, eb, R, absR, t, visit);
+  edgeAxis<1, 0>(ea, eb, R, absR, t, visit);
+  edgeAxis<1, 1>(ea, eb, R, absR, t, visit);
+  edgeAxis<1, 2>(ea, eb, R, absR, t, visit);
+  edgeAxis<2, 0>(ea, eb, R, absR, t, visit);
+  edgeAxis<2, 1>(ea, eb, R, absR, t, visit);
+  edgeAxis<2, 2>(ea, eb, R, absR, t, visit);
 }
 
 // The frames a link body's space moves with, its own link's first: while the body is a solid of
@@ -394,10 +405,10 @@ double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::
                      Vec3* axis) {
   double best = -std::numeric_limits<double>::infinity();
   Vec3 bestAxis = Vec3::UnitX();  // in A's frame
-  forEachSeparatingAxis(a, ta, b, tb, [&](double separation, const Vec3& unit) {
+  forEachSeparatingAxis(a, ta, b, tb, [&](double separation, auto unit) {
     if (separation > best) {
       best = separation;
-      bestAxis = unit;
+      bestAxis = unit();
     }
   });
   if (axis) *axis = ta.linear() * bestAxis;
@@ -684,13 +695,16 @@ void CollisionContext::separatingAxes(Pending& p) {
   // are followed, as a third rarely wins (Cage queries: 17.9 checks each with two, 17.6 with all
   // fifteen, for 14 % more time).
   constexpr std::size_t kAxesFollowed = 2;
-  std::array<std::pair<double, Vec3>, 15> axes;
+  std::array<std::pair<double, Vec3>, kAxesFollowed> axes;
   std::size_t count = 0;
-  forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, const Vec3& unit) {
+  forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, auto unit) {
     if (!(separation > 0.0)) return;
-    std::size_t k = count++;
-    for (; k > 0 && axes[k - 1].first < separation; --k) axes[k] = axes[k - 1];
-    axes[k] = {separation, unit};
+    // Kept in order, a later axis after an earlier one as wide.
+    std::size_t k = std::min(count, kAxesFollowed);
+    for (; k > 0 && axes[k - 1].first < separation; --k)
+      if (k < kAxesFollowed) axes[k] = axes[k - 1];
+    if (k < kAxesFollowed) axes[k] = {separation, unit()};
+    ++count;
   });
   if (count == 0) return;
   p.gap = std::max(p.gap, axes[0].first);
@@ -960,10 +974,23 @@ bool CollisionContext::certifiedValid(const VectorX& q, const ObjectState& objec
   ++counters.checks;
   updateRobot(q);
   steps_ = std::max(0.0, cap);
-  // A walk's checks share their motion's step: its shrinks are computed once.
-  if (absStep_.size() != step.size() || (step.cwiseAbs().array() != absStep_.array()).any()) {
-    absStep_ = step.cwiseAbs();
-    shrinks_.noalias() = world_.armRows * absStep_;
+  // A walk's checks share their motion's step: its shrinks are computed once, and kept for a
+  // few motions, as a query checks the ends of its motions in turn.
+  auto isStep = [&step](const VectorX& absStep) {
+    return absStep.size() == step.size() && (step.cwiseAbs().array() == absStep.array()).all();
+  };
+  if (!isStep(absStep_)) {
+    auto hit = std::find_if(recentSteps_.begin(), recentSteps_.end(), [&](const auto& r) { return isStep(r.first); });
+    if (hit == recentSteps_.end()) {
+      hit = recentSteps_.begin() + static_cast<std::ptrdiff_t>(recentNext_);
+      recentNext_ = (recentNext_ + 1) % recentSteps_.size();
+    }
+    absStep_.swap(hit->first);
+    shrinks_.swap(hit->second);
+    if (!isStep(absStep_)) {
+      absStep_ = step.cwiseAbs();
+      shrinks_.noalias() = world_.armRows * absStep_;
+    }
   }
   step_ = &step;
   accelerations_ = false;

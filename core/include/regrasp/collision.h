@@ -1,5 +1,6 @@
 #pragma once
 // Collision world (const, built once per scene) and per-thread collision contexts (FCL 0.7).
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -246,6 +247,8 @@ private:
   double steps_ = 0.0;              // the certificate asked for; 0 when not certifying
   VectorX absStep_;                 // |dq| of one step while certifying
   VectorX shrinks_;                 // armRows . absStep_ while certifying
+  std::array<std::pair<VectorX, VectorX>, 3> recentSteps_;  // earlier (absStep_, shrinks_)
+  std::size_t recentNext_ = 0;      // the slot the next new step takes
   bool local_ = false;              // the local model applies to this check
   std::vector<Vec3> linkAngular_, linkLinear_;  // link velocities for one step
   std::vector<Vec3> jointTurns_;                // per joint: the rotation it adds in one step
