@@ -102,7 +102,9 @@ struct ConnectionPlanner::Impl {
     BisectionWalk walk;  // the interior states segmentValid would visit
     CheckScope scope;
   };
-  std::vector<Progress> progress;  // by edge, for edges in edgeLabel that started checking
+  std::vector<Progress> progress;  // by edge, for edges in edgeLabel that started checking; the
+                                   // first `progressUsed` are this query's, the rest kept for reuse
+  std::size_t progressUsed = 0;
   std::vector<int> progressOf;     // edge -> index into progress, -1 none
   Eigen::AlignedBox3d objectBox;   // of a resting object (transit); empty otherwise
   bool cullByBoxes = false;
@@ -175,7 +177,7 @@ struct ConnectionPlanner::Impl {
     }
     dirtyEdges.clear();
     dirtyNodes.clear();
-    progress.clear();
+    progressUsed = 0;
     arms = motion.leverArms(query->object);
     continuous.resize(arms.size());
     for (int i = 0; i < arms.size(); ++i) continuous[i] = world.scene().robot.variables()[i].continuous;
@@ -441,8 +443,14 @@ struct ConnectionPlanner::Impl {
     // carrying), so that its carry label, set by one transfer, holds for the states of the next.
     const int n = isQueryEdge(e) ? segmentSteps(motion, qa, qb, object, resolution(e)) : steps(e);
     dirty(e);
-    progressOf[e] = static_cast<int>(progress.size());
-    progress.push_back({BisectionWalk(world.scene().robot, qa, qb, n), scope});
+    progressOf[e] = static_cast<int>(progressUsed);
+    if (progressUsed == progress.size()) {
+      progress.push_back({BisectionWalk(world.scene().robot, qa, qb, n), scope});
+    } else {
+      progress[progressUsed].walk.reset(world.scene().robot, qa, qb, n);
+      progress[progressUsed].scope = scope;
+    }
+    ++progressUsed;
   }
 
   /// A query edge is a new motion that ends up in the returned path unless it is refuted, so

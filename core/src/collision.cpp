@@ -324,21 +324,21 @@ double segmentDistanceSquared(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
 
 namespace {
 
-// Ericson, Real-Time Collision Detection, §4.4.1, in A's frame, each axis's gap divided by its
-// length (the separation along the unit axis): visit(separation, axis) for each of the 15 axes,
-// `axis()` giving the unit axis in A's frame. Edge pairs that are nearly parallel are skipped:
+// Ericson, Real-Time Collision Detection, §4.4.1, in A's frame: visit(gap, length, axis) for each
+// of the 15 axes, gap / length being the separation along the unit axis, `axis(length)` the unit
+// axis in A's frame (a caller that wants only separating axes divides only for those). Edge pairs that are nearly parallel are skipped:
 // their axis is ill-defined, and a skipped axis only loosens the bound. The nine edge pairs are
 // written out (edgeAxis) because this runs for every pending pair of a certified check.
 template <int I, int J, class Visit>
 inline void edgeAxis(const Vec3& ea, const Vec3& eb, const Eigen::Matrix3d& R, const Eigen::Matrix3d& absR, const Vec3& t,
                      Visit& visit) {
   constexpr int i1 = (I + 1) % 3, i2 = (I + 2) % 3, j1 = (J + 1) % 3, j2 = (J + 2) % 3;
-  const double length = std::sqrt(std::max(0.0, 1.0 - R(I, J) * R(I, J)));
-  if (length < 1e-6) return;
+  const double length2 = std::max(0.0, 1.0 - R(I, J) * R(I, J));
+  if (length2 < 1e-12) return;  // length below 1e-6
   const double ra = ea[i1] * absR(i2, J) + ea[i2] * absR(i1, J);
   const double rb = eb[j1] * absR(I, j2) + eb[j2] * absR(I, j1);
-  visit((std::abs(t[i2] * R(i1, J) - t[i1] * R(i2, J)) - (ra + rb)) / length,
-        [&] { return Vec3(Vec3::Unit(I).cross(R.col(J)) / length); });
+  const double gap = std::abs(t[i2] * R(i1, J) - t[i1] * R(i2, J)) - (ra + rb);
+  visit(gap, std::sqrt(length2), [&](double length) { return Vec3(Vec3::Unit(I).cross(R.col(J)) / length); });
 }
 
 template <class Visit>
@@ -348,9 +348,10 @@ void forEachSeparatingAxis(const Eigen::AlignedBox3d& a, const Pose& ta, const E
   const Eigen::Matrix3d R = ta.linear().transpose() * tb.linear();
   const Vec3 t = ta.linear().transpose() * (tb * b.center() - ta * a.center());
   const Eigen::Matrix3d absR = R.cwiseAbs();
-  for (int i = 0; i < 3; ++i) visit(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), [i] { return Vec3(Vec3::Unit(i)); });
+  for (int i = 0; i < 3; ++i)
+    visit(std::abs(t[i]) - (ea[i] + absR.row(i).dot(eb)), 1.0, [i](double) { return Vec3(Vec3::Unit(i)); });
   for (int j = 0; j < 3; ++j)
-    visit(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), [&R, j] { return Vec3(R.col(j)); });
+    visit(std::abs(t.dot(R.col(j))) - (absR.col(j).dot(ea) + eb[j]), 1.0, [&R, j](double) { return Vec3(R.col(j)); });
   edgeAxis<0, 0>(ea, eb, R, absR, t, visit);
   edgeAxis<0, 1>(ea, eb, R, absR, t, visit);
   edgeAxis<0, 2>(ea, eb, R, absR, t, visit);
@@ -405,10 +406,11 @@ double boxSeparation(const Eigen::AlignedBox3d& a, const Pose& ta, const Eigen::
                      Vec3* axis) {
   double best = -std::numeric_limits<double>::infinity();
   Vec3 bestAxis = Vec3::UnitX();  // in A's frame
-  forEachSeparatingAxis(a, ta, b, tb, [&](double separation, auto unit) {
+  forEachSeparatingAxis(a, ta, b, tb, [&](double gap, double length, auto unit) {
+    const double separation = gap / length;
     if (separation > best) {
       best = separation;
-      bestAxis = unit();
+      bestAxis = unit(length);
     }
   });
   if (axis) *axis = ta.linear() * bestAxis;
@@ -697,13 +699,14 @@ void CollisionContext::separatingAxes(Pending& p) {
   constexpr std::size_t kAxesFollowed = 2;
   std::array<std::pair<double, Vec3>, kAxesFollowed> axes;
   std::size_t count = 0;
-  forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double separation, auto unit) {
-    if (!(separation > 0.0)) return;
+  forEachSeparatingAxis(*p.boundsA, ta, *p.boundsB, tb, [&](double gap, double length, auto unit) {
+    if (!(gap > 0.0)) return;
+    const double separation = gap / length;
     // Kept in order, a later axis after an earlier one as wide.
     std::size_t k = std::min(count, kAxesFollowed);
     for (; k > 0 && axes[k - 1].first < separation; --k)
       if (k < kAxesFollowed) axes[k] = axes[k - 1];
-    if (k < kAxesFollowed) axes[k] = {separation, unit()};
+    if (k < kAxesFollowed) axes[k] = {separation, unit(length)};
     ++count;
   });
   if (count == 0) return;

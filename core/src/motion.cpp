@@ -157,11 +157,22 @@ bool stateValid(CollisionContext& ctx, const VectorX& q, const ObjectState& obje
   return false;
 }
 
-BisectionWalk::BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n)
-    : model_(&model), a_(a), b_(b), n_(std::max(1, n)), unknown_(n_ - 1),
-      state_(static_cast<std::size_t>(n_) + 1, kUnknown), intervals_{{0, n_}} {
+BisectionWalk::BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n) {
+  reset(model, a, b, n);
+}
+
+void BisectionWalk::reset(const RobotModel& model, const VectorX& a, const VectorX& b, int n) {
+  model_ = &model;
+  a_ = a;
+  b_ = b;
+  n_ = std::max(1, n);
+  unknown_ = n_ - 1;
+  last_ = -1;
+  state_.assign(static_cast<std::size_t>(n_) + 1, kUnknown);
+  // A walk holds a few intervals per check made, whatever its length.
+  intervals_.assign(1, Interval{0, n_});
+  head_ = 0;
   step_ = model.difference(a, b) / static_cast<double>(n_);
-  intervals_.reserve(static_cast<std::size_t>(n_));
 }
 
 VectorX BisectionWalk::state(int index) const {

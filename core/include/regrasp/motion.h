@@ -61,6 +61,9 @@ struct SegmentCheck {
 class BisectionWalk {
 public:
   BisectionWalk(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
+  /// Starts over on the motion a -> b, keeping the buffers: a planner reuses its walks from one
+  /// query to the next.
+  void reset(const RobotModel& model, const VectorX& a, const VectorX& b, int n);
   /// Checks the next state under `scope` and marks the states its certificate proves free
   /// (counted in ctx.counters.certifiedStates); false when none is left. `free` is its verdict.
   bool checkNext(CollisionContext& ctx, const ObjectState& object, CheckScope scope, bool& free);
@@ -85,11 +88,11 @@ private:
   static constexpr int kCap = 32;
   static int reach(double steps);                         // states a certificate of `steps` covers
   void certify(CollisionContext& ctx, int first, int last);  // marks first..last proven free
-  const RobotModel* model_;
+  const RobotModel* model_ = nullptr;
   VectorX a_, b_;
   VectorX step_;  // (b - a) / n, the short way round for continuous variables
-  int n_;
-  int unknown_;
+  int n_ = 1;
+  int unknown_ = 0;
   int last_ = -1;
   std::vector<char> state_;
   struct Interval {
