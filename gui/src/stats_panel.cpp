@@ -89,6 +89,8 @@ QString StatsPanel::value(const QString& key) const {
 void StatsPanel::clear() {
   for (auto& [key, label] : values_)
     if (key != QLatin1String("status")) label->setText(QStringLiteral("–"));
+  nodePoints_.clear();
+  componentPoints_.clear();
   nodes_->clear();
   components_->clear();
   maxTime_ = 1.0;
@@ -123,18 +125,18 @@ void StatsPanel::update(const PlannerStats& s, const std::vector<ExpansionEvent>
   // Until a Solve has smoothed a path there is nothing to report: a dash, as before any update.
   values_["smoothing"]->setText(s.smoothingTime > 0.0 ? tr("%1 checks · %2 s").arg(s.smoothingChecks).arg(s.smoothingTime, 0, 'f', 2)
                                                       : QStringLiteral("–"));
-  QList<QPointF> n, c;
+  const int before = nodePoints_.size();
   for (std::size_t i = static_cast<std::size_t>(std::max(0, first)); i < events.size(); ++i) {
     const auto& e = events[i];
-    n.append(QPointF(e.elapsed, e.nodesAfter));
-    c.append(QPointF(e.elapsed, e.componentsAfter));
+    nodePoints_.append(QPointF(e.elapsed, e.nodesAfter));
+    componentPoints_.append(QPointF(e.elapsed, e.componentsAfter));
     maxTime_ = std::max(maxTime_, e.elapsed);
     maxNodes_ = std::max(maxNodes_, e.nodesAfter);
     maxComponents_ = std::max(maxComponents_, e.componentsAfter);
   }
-  if (!n.isEmpty()) {
-    nodes_->append(n);
-    components_->append(c);
+  if (nodePoints_.size() > before) {
+    nodes_->replace(nodePoints_);
+    components_->replace(componentPoints_);
     time_->setRange(0, maxTime_ * 1.05);
     count_->setRange(0, std::max(5, static_cast<int>(maxNodes_ * 1.1) + 1));
     compAxis_->setRange(0, std::max(5, maxComponents_ + 1));

@@ -1,5 +1,7 @@
 #pragma once
 // The statistics dock: the paper's Table-1 counters, live, and nodes / components over time.
+#include <QPointF>
+#include <QVector>
 #include <QWidget>
 #include <map>
 #include <vector>
@@ -36,6 +38,9 @@ private:
   QtCharts::QChartView* chart_ = nullptr;
   QtCharts::QLineSeries* nodes_ = nullptr;
   QtCharts::QLineSeries* components_ = nullptr;
+  // The series' points, handed over whole: QXYSeries::append(list) redraws the line once per point
+  // added, which a fast planner's thousands of expansions turned into minutes on the GUI thread.
+  QVector<QPointF> nodePoints_, componentPoints_;
   QtCharts::QValueAxis *time_ = nullptr, *count_ = nullptr, *compAxis_ = nullptr;
   double maxTime_ = 0;
   int maxNodes_ = 0, maxComponents_ = 0;
