@@ -24,14 +24,19 @@ double angleGap(double a, double b) { return std::abs(std::remainder(a - b, 2.0 
 
 }  // namespace
 
-TEST(UrArmIk, DetectsTheBundledArmButNotAMobileBaseOrOtherArms) {
+TEST(UrArmIk, DetectsTheBundledArmsButNotOthers) {
   const RobotModel m = arm();
   const auto ik = UrArmIk::detect(m, m.linkIndex("tcp"));
   ASSERT_TRUE(ik);
+  EXPECT_TRUE(ik->fixedBase());
   EXPECT_EQ(ik->variables(), (std::array<int, 6>{0, 1, 2, 3, 4, 5}));
   EXPECT_FALSE(UrArmIk::detect(m, m.linkIndex("wrist_2_link")));  // five joints
+  // On the mobile arm the planar base comes first: the arm is its last six variables.
   const RobotModel mobile = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
-  EXPECT_FALSE(UrArmIk::detect(mobile, mobile.linkIndex("tcp")));  // the planar base moves it too
+  const auto onBase = UrArmIk::detect(mobile, mobile.linkIndex("tcp"));
+  ASSERT_TRUE(onBase);
+  EXPECT_FALSE(onBase->fixedBase());
+  EXPECT_EQ(onBase->variables(), (std::array<int, 6>{3, 4, 5, 6, 7, 8}));
   // Twist the elbow's axis: the middle axes are no longer parallel.
   std::string urdf = readFile(sourcePath("resources/robots/regrasp_arm.urdf"));
   const std::string elbow = "<origin xyz=\"-0.425 0 0\" rpy=\"0 0 0\"/>";
@@ -55,7 +60,7 @@ TEST(UrArmIk, EverySolutionReachesThePoseAndOneIsTheConfigurationItCameFrom) {
     forwardKinematics(m, kBase, q, d);
     const Pose target = d.linkPoses[tcp] * kTip;
     std::array<UrArmIk::Solution, 8> out;
-    const int n = ik->solve(kBase, kTip, target, q[5], out);
+    const int n = ik->solve(ik->frame0(kBase), kTip, target, q[5], out);
     ASSERT_GE(n, 1) << "trial " << trial;
     total += n;
     eight += n == 8;
@@ -89,7 +94,7 @@ TEST(UrArmIk, TheNearestSolutionContinuesALocalMotionAndRespectsTheBounds) {
   // The tool lifted 8 cm, as a connection planner's escape asks: a nearby configuration.
   const Pose lifted = Eigen::Translation3d(0.0, 0.0, 0.08) * (d.linkPoses[tcp] * kTip);
   VectorX x = q;
-  ASSERT_TRUE(ik->solveNearest(m, kBase, kTip, lifted, x));
+  ASSERT_TRUE(ik->solveNearest(m, ik->frame0(kBase), kTip, lifted, x));
   forwardKinematics(m, kBase, x, d);
   EXPECT_LT(poseError(d.linkPoses[tcp] * kTip, lifted).norm(), 1e-9);
   EXPECT_LT(m.distance(q, x), 0.3);
@@ -106,7 +111,7 @@ TEST(UrArmIk, TheNearestSolutionContinuesALocalMotionAndRespectsTheBounds) {
   m.setBounds(2, -kPi, 0.0);
   VectorX z = q;
   z[2] = -0.1;
-  ASSERT_TRUE(ik->solveNearest(m, kBase, kTip, lifted, z));
+  ASSERT_TRUE(ik->solveNearest(m, ik->frame0(kBase), kTip, lifted, z));
   EXPECT_TRUE(m.withinBounds(z));
   EXPECT_LT(z[2], 0.0);
   forwardKinematics(m, kBase, z, d);
@@ -120,11 +125,11 @@ TEST(UrArmIk, AnUnreachablePoseHasNoSolutionAndLeavesTheConfiguration) {
   ASSERT_TRUE(ik);
   const Pose far = Pose(Eigen::Translation3d(2.0, 0.5, 0.3));
   std::array<UrArmIk::Solution, 8> out;
-  EXPECT_EQ(ik->solve(Pose::Identity(), Pose::Identity(), far, 0.0, out), 0);
+  EXPECT_EQ(ik->solve(ik->frame0(Pose::Identity()), Pose::Identity(), far, 0.0, out), 0);
   VectorX q(6);
   q << 0.3, -1.2, 1.4, -1.8, -1.5, 0.4;
   const VectorX before = q;
-  EXPECT_FALSE(ik->solveNearest(m, Pose::Identity(), Pose::Identity(), far, q));
+  EXPECT_FALSE(ik->solveNearest(m, ik->frame0(Pose::Identity()), Pose::Identity(), far, q));
   EXPECT_EQ(q, before);
 }
 
@@ -152,7 +157,7 @@ TEST(UrArmIk, TheNearestSolutionIsTheNearestOfAllEight) {
     const Pose target = d.linkPoses[tcp];
     // By brute force: every solution at its nearest admissible turn.
     std::array<UrArmIk::Solution, 8> all;
-    const int n = ik->solve(Pose::Identity(), Pose::Identity(), target, q[5], all);
+    const int n = ik->solve(ik->frame0(Pose::Identity()), Pose::Identity(), target, q[5], all);
     double best = std::numeric_limits<double>::infinity();
     for (int s = 0; s < n; ++s) {
       double d2 = 0.0;
@@ -166,7 +171,7 @@ TEST(UrArmIk, TheNearestSolutionIsTheNearestOfAllEight) {
       best = std::min(best, d2);
     }
     VectorX x = q;
-    const bool ok = ik->solveNearest(m, Pose::Identity(), Pose::Identity(), target, x);
+    const bool ok = ik->solveNearest(m, ik->frame0(Pose::Identity()), Pose::Identity(), target, x);
     ASSERT_EQ(ok, std::isfinite(best)) << "trial " << trial;
     if (!ok) continue;
     (trial % 2 == 0 ? solvedNear : solvedFar)++;
@@ -177,4 +182,31 @@ TEST(UrArmIk, TheNearestSolutionIsTheNearestOfAllEight) {
   }
   EXPECT_GT(solvedNear, 190);
   EXPECT_GT(solvedFar, 150);
+}
+
+TEST(UrArmIk, OnAMobileBaseTheArmIsSolvedWithTheBaseWhereItIs) {
+  const RobotModel m = RobotModel::fromUrdfFile(sourcePath("resources/robots/regrasp_mobile_arm.urdf"), {});
+  const int tcp = m.linkIndex("tcp");
+  const auto ik = UrArmIk::detect(m, tcp);
+  ASSERT_TRUE(ik);
+  KinematicsData d(m);
+  std::mt19937_64 rng(33);
+  for (int trial = 0; trial < 200; ++trial) {
+    const VectorX q = uniformConfig(m, rng);
+    forwardKinematics(m, kBase, q, d);
+    const Pose target = d.linkPoses[tcp] * kTip;
+    // Another base pose and arm: frame 0 comes from the kinematics at q's base.
+    VectorX x = uniformConfig(m, rng);
+    x.head<3>() = q.head<3>();
+    forwardKinematics(m, kBase, x, d);
+    std::array<UrArmIk::Solution, 8> out;
+    const int n = ik->solve(ik->frame0(d), kTip, target, x[8], out);
+    ASSERT_GE(n, 1) << "trial " << trial;
+    for (int s = 0; s < n; ++s) {
+      VectorX y = x;
+      for (int i = 0; i < 6; ++i) y[3 + i] = out[s][i];
+      forwardKinematics(m, kBase, y, d);
+      EXPECT_LT(poseError(d.linkPoses[tcp] * kTip, target).norm(), 1e-9) << "trial " << trial;
+    }
+  }
 }

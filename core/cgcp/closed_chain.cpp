@@ -89,6 +89,25 @@ std::optional<PlanarBase> findPlanarBase(const Scene& scene, KinematicsData& kin
   return base;
 }
 
+std::optional<UrArmIk> passiveArmIk(const Scene& scene, const PlannerSettings& settings) {
+  if (!settings.analyticIk) return std::nullopt;
+  auto ik = UrArmIk::detect(scene.robot, scene.endEffector);
+  if (!ik || !std::equal(ik->variables().begin(), ik->variables().end(), scene.passiveVariables.begin(),
+                         scene.passiveVariables.end()))
+    return std::nullopt;
+  return ik;
+}
+
+Pose passiveArmFrame0(const Scene& scene, const UrArmIk& ik, const VectorX& q, KinematicsData& kin) {
+  if (ik.fixedBase()) return ik.frame0(scene.robotBase);
+  forwardKinematics(scene.robot, scene.robotBase, q, kin);
+  return ik.frame0(kin);
+}
+
+bool closeNearest(const Scene& scene, const UrArmIk& ik, const Pose& toolTarget, VectorX& q, KinematicsData& kin) {
+  return ik.solveNearest(scene.robot, passiveArmFrame0(scene, ik, q, kin), scene.tool, toolTarget, q);
+}
+
 double cgcpDistance(const Scene& scene, const CgcpConfig& a, const CgcpConfig& b) {
   double d = scene.robot.distance(a.q, b.q);
   if (a.qGrasp.size() == b.qGrasp.size()) d += (a.qGrasp - b.qGrasp).norm();

@@ -1,7 +1,9 @@
 #include "regrasp/cgcp/sampler.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace regrasp {
@@ -29,6 +31,7 @@ ClosedChainSampler::ClosedChainSampler(const CollisionWorld& world, const Planne
   const RobotModel& model = s.robot;
   if (s.grasps.empty() || s.placements.empty())
     throw std::invalid_argument("closed chain: the scene needs at least one grasp and one placement domain");
+  armIk_ = passiveArmIk(s, settings);
   const std::vector<int> chain = model.chainVariables(s.endEffector);
   const int shoulderParent = model.joints()[static_cast<std::size_t>(reach_.joint())].parentLink;
   for (int v : s.activeVariables) {
@@ -175,15 +178,16 @@ std::vector<CgcpConfig> ClosedChainSampler::close(int grasp, const VectorX& qGra
     ++(activeSampling_ == ActiveSampling::None ? counters_.unreachable : counters_.activeRejected);
     return out;
   }
-  // The first IK try starts from a random passive configuration, the restarts from others.
+  // The first IK try starts from a random passive configuration, the restarts from others (the
+  // closed form takes each angle at its turn nearest that configuration).
   sampleUniform(s.passiveVariables, q, rng);
-  const IkResult ik = solveIk(s.robot, s.robotBase, passiveRequest(target), q, kin_, rng);
-  if (!ik.ok()) {
+  const std::vector<VectorX> solutions = passiveBranches(target, q, rng);
+  if (solutions.empty()) {
     ++counters_.ikFailed;
     return out;
   }
-  counters_.ikSolutions += ik.solutions.size();
-  for (const VectorX& sol : ik.solutions) {
+  counters_.ikSolutions += solutions.size();
+  for (const VectorX& sol : solutions) {
     c.q = sol;
     if (!accept(c, ctx)) continue;
     bool distinct = true;
@@ -192,6 +196,45 @@ std::vector<CgcpConfig> ClosedChainSampler::close(int grasp, const VectorX& qGra
     if (distinct) out.push_back(c);
   }
   counters_.accepted += out.size();
+  return out;
+}
+
+std::vector<VectorX> ClosedChainSampler::passiveBranches(const Pose& target, const VectorX& q, std::mt19937_64& rng) {
+  const Scene& s = scene();
+  const IkRequest request = passiveRequest(target);
+  if (!armIk_) return solveIk(s.robot, s.robotBase, request, q, kin_, rng).solutions;
+  std::array<UrArmIk::Solution, 8> all;
+  const int n = armIk_->solve(passiveArmFrame0(s, *armIk_, q, kin_), s.tool, target, q[s.passiveVariables.back()], all);
+  // Up to ik_branches of the (up to eight) branches, found as restarts would find them: the one
+  // nearest q, then the one nearest each random configuration drawn for a restart.
+  std::vector<VectorX> out;
+  std::array<bool, 8> taken{};
+  VectorX start = q;
+  for (int attempt = 0; attempt <= request.restarts && static_cast<int>(out.size()) < request.maxSolutions; ++attempt) {
+    if (attempt > 0) sampleUniform(s.passiveVariables, start, rng);
+    int best = -1;
+    double bestD2 = std::numeric_limits<double>::infinity();
+    UrArmIk::Solution chosen{};
+    for (int k = 0; k < n; ++k) {
+      if (taken[static_cast<std::size_t>(k)]) continue;
+      UrArmIk::Solution v = all[static_cast<std::size_t>(k)];
+      const double d2 = armIk_->placeNear(s.robot, start, v);
+      if (d2 < bestD2) {
+        bestD2 = d2;
+        best = k;
+        chosen = v;
+      }
+    }
+    if (best < 0) break;  // every branch taken, or outside the joint limits
+    taken[static_cast<std::size_t>(best)] = true;
+    VectorX x = q;
+    for (int i = 0; i < 6; ++i) x[armIk_->variables()[static_cast<std::size_t>(i)]] = chosen[static_cast<std::size_t>(i)];
+    s.robot.enforceBounds(x);
+    const bool distinct = std::none_of(out.begin(), out.end(), [&](const VectorX& o) {
+      return s.robot.distance(o, x) < request.distinctThreshold;
+    });
+    if (distinct) out.push_back(std::move(x));
+  }
   return out;
 }
 
@@ -208,8 +251,10 @@ std::optional<CgcpConfig> ClosedChainSampler::closeNear(int grasp, const VectorX
   c.placement = placement;
   c.qPlace = qPlace;
   c.q = qSeed;
-  const IkRequest request = passiveRequest(cgcpToolTarget(s, c));
-  if (!solveIkLocal(s.robot, s.robotBase, request, c.q, kin_)) return std::nullopt;
+  const Pose target = cgcpToolTarget(s, c);
+  if (armIk_ ? !closeNearest(s, *armIk_, target, c.q, kin_)
+             : !solveIkLocal(s.robot, s.robotBase, passiveRequest(target), c.q, kin_))
+    return std::nullopt;
   if (!accept(c, ctx)) return std::nullopt;
   return c;
 }

@@ -46,6 +46,7 @@ Type1LocalPlanner::Type1LocalPlanner(const CollisionWorld& world, const PlannerS
   if (!(settings.stepSize > 0.0) || !(settings.maxJointStep > 0.0))
     throw std::invalid_argument("Type1 local planner: step_size and max_joint_step must be positive");
   for (int v : world.scene().passiveVariables) passive_[static_cast<std::size_t>(v)] = true;
+  armIk_ = passiveArmIk(world.scene(), settings);
   // A planar base right upstream of the passive sub-chain is interpolated about the target.
   planar_ = findPlanarBase(world.scene(), kin_);
 }
@@ -89,6 +90,9 @@ bool Type1LocalPlanner::interpolate(const CgcpConfig& a, const CgcpConfig& b, do
   out.q = s.robot.interpolate(a.q, b.q, t);
   if (planar_) placePlanarBase(a, b, t, out);
   for (int v : s.passiveVariables) out.q[v] = seed[v];
+  // The continuation's corrector: the closed-form solution nearest the predicted passive joints
+  // (the branch the path is on), or local IK from them.
+  if (armIk_) return closeNearest(s, *armIk_, cgcpToolTarget(s, out), out.q, kin_);
   IkRequest r;
   r.link = s.endEffector;
   r.tip = s.tool;

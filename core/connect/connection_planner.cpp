@@ -86,8 +86,12 @@ struct ConnectionPlanner::Impl {
   const ConnectionQuery* query = nullptr;
   CollisionContext* ctx = nullptr;
   KinematicsData kin{world.scene().robot};
-  // Closed-form IK for the escapes when the arm allows it (exact, and a fraction of the cost).
-  const std::optional<UrArmIk> armIk = UrArmIk::detect(world.scene().robot, world.scene().endEffector);
+  // Closed-form IK for the escapes when the arm allows it (exact, and a fraction of the cost). An
+  // escape moves the whole chain, so an arm on a moving base keeps the numerical IK.
+  const std::optional<UrArmIk> armIk = [this]() -> std::optional<UrArmIk> {
+    auto ik = settings.analyticIk ? UrArmIk::detect(world.scene().robot, world.scene().endEffector) : std::nullopt;
+    return ik && ik->fixedBase() ? ik : std::nullopt;
+  }();
   // Query vertices after the roadmap nodes: start, goal, and the escape configurations of
   // each (absent ones have no edges).
   static constexpr int kQueryVertices = 4;
@@ -201,7 +205,7 @@ struct ConnectionPlanner::Impl {
     VectorX out = q;
     // A UR-type arm has it in closed form: the solution nearest q.
     if (armIk) {
-      if (!armIk->solveNearest(s.robot, s.robotBase, s.tool, target, out)) return std::nullopt;
+      if (!armIk->solveNearest(s.robot, armIk->frame0(s.robotBase), s.tool, target, out)) return std::nullopt;
       return out;
     }
     IkRequest request;

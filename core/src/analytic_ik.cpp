@@ -45,8 +45,11 @@ std::optional<UrArmIk> UrArmIk::detect(const RobotModel& model, int link) {
   std::vector<int> moving;
   for (int j : path)
     if (model.joints()[j].type != JointType::Fixed) moving.push_back(j);
-  if (moving.size() != 6 || model.chainVariables(link).size() != 6) return std::nullopt;
+  if (moving.size() < 6) return std::nullopt;
   UrArmIk ik;
+  ik.fixedBase_ = moving.size() == 6;
+  moving.erase(moving.begin(), moving.end() - 6);  // the arm: the last six
+  ik.firstJoint_ = moving[0];
   std::array<DhStep, 6> steps;
   for (int i = 0; i < 6; ++i) {
     const Joint& j = model.joints()[moving[i]];
@@ -73,23 +76,31 @@ std::optional<UrArmIk> UrArmIk::detect(const RobotModel& model, int link) {
   ik.d5_ = steps[4].d;
   ik.d6_ = steps[5].d;
   if (near(ik.a2_, 0) || near(ik.a3_, 0) || near(ik.d6_, 0)) return std::nullopt;
-  for (int j : path) {
-    if (j == moving[0]) break;
-    ik.rootToFrame0_ = ik.rootToFrame0_ * model.joints()[j].origin;
+  if (ik.fixedBase_) {
+    for (int j : path) {
+      if (j == moving[0]) break;
+      ik.rootToFrame0_ = ik.rootToFrame0_ * model.joints()[j].origin;
+    }
+    ik.rootToFrame0_ = ik.rootToFrame0_ * model.joints()[moving[0]].origin;
   }
-  ik.rootToFrame0_ = ik.rootToFrame0_ * model.joints()[moving[0]].origin;
   for (auto it = std::find(path.begin(), path.end(), moving[5]) + 1; it != path.end(); ++it)
     ik.linkInFrame6_ = ik.linkInFrame6_ * model.joints()[*it].origin;
   return ik;
 }
 
-int UrArmIk::solve(const Pose& base, const Pose& tip, const Pose& target, double sixthIfSingular,
-                   std::array<Solution, 8>& out) const {
-  return enumerate(frame0Target(base, tip, target), nullptr, sixthIfSingular, 8, out.data(), nullptr);
+namespace {
+
+// The sixth link's pose in frame 0 (Denavit-Hartenberg, d1 = 0: the first origin is in frame 0).
+Pose sixthInFrame0(const Pose& frame0, const Pose& linkInFrame6, const Pose& tip, const Pose& target) {
+  return frame0.inverse() * target * (linkInFrame6 * tip).inverse();
 }
 
-Pose UrArmIk::frame0Target(const Pose& base, const Pose& tip, const Pose& target) const {
-  return (base * rootToFrame0_).inverse() * target * (linkInFrame6_ * tip).inverse();
+}  // namespace
+
+int UrArmIk::solve(const Pose& frame0, const Pose& tip, const Pose& target, double sixthIfSingular,
+                   std::array<Solution, 8>& out) const {
+  return enumerate(sixthInFrame0(frame0, linkInFrame6_, tip, target), nullptr, sixthIfSingular, 8, out.data(),
+                   nullptr);
 }
 
 int UrArmIk::enumerate(const Pose& t06, const Solution* prefer, double sixthIfSingular, int limit, Solution* out,
@@ -156,41 +167,39 @@ int UrArmIk::enumerate(const Pose& t06, const Solution* prefer, double sixthIfSi
   return n;
 }
 
-bool UrArmIk::solveNearest(const RobotModel& model, const Pose& base, const Pose& tip, const Pose& target,
-                           VectorX& q) const {
-  const auto& vars = model.variables();
-  // A candidate taken at the turn nearest q, or the nearer one within the bounds; its squared
-  // distance from q, infinite when the bounds exclude it.
-  auto place = [&](Solution& v) {
-    double d2 = 0.0;
-    for (int i = 0; i < 6; ++i) {
-      const Variable& var = vars[variables_[i]];
-      const double now = q[variables_[i]];
-      double x = v[i] + 2.0 * kPi * std::round((now - v[i]) / (2.0 * kPi));
-      if (!var.continuous && (x < var.lower - kExact || x > var.upper + kExact)) {
-        x += x < now ? 2.0 * kPi : -2.0 * kPi;
-        if (x < var.lower - kExact || x > var.upper + kExact) return std::numeric_limits<double>::infinity();
-      }
-      v[i] = x;
-      d2 += (x - now) * (x - now);
+double UrArmIk::placeNear(const RobotModel& model, const VectorX& q, Solution& v) const {
+  double d2 = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const Variable& var = model.variables()[static_cast<std::size_t>(variables_[i])];
+    const double now = q[variables_[i]];
+    double x = v[i] + 2.0 * kPi * std::round((now - v[i]) / (2.0 * kPi));
+    if (!var.continuous && (x < var.lower - kExact || x > var.upper + kExact)) {
+      x += x < now ? 2.0 * kPi : -2.0 * kPi;
+      if (x < var.lower - kExact || x > var.upper + kExact) return std::numeric_limits<double>::infinity();
     }
-    return d2;
-  };
+    v[i] = x;
+    d2 += (x - now) * (x - now);
+  }
+  return d2;
+}
+
+bool UrArmIk::solveNearest(const RobotModel& model, const Pose& frame0, const Pose& tip, const Pose& target,
+                           VectorX& q) const {
   Solution prefer;
   for (int i = 0; i < 6; ++i) prefer[i] = q[variables_[i]];
-  const Pose t06 = frame0Target(base, tip, target);
+  const Pose t06 = sixthInFrame0(frame0, linkInFrame6_, tip, target);
   std::array<Solution, 8> all;
   // The branch nearest q joint by joint is the nearest solution when every other branch
   // differs from q by more in the joint where it parts from it (the usual case: a small motion).
   double others = 0.0;
   int n = enumerate(t06, &prefer, prefer[5], 1, all.data(), &others);
-  double best = n == 1 ? place(all[0]) : std::numeric_limits<double>::infinity();
+  double best = n == 1 ? placeNear(model, q, all[0]) : std::numeric_limits<double>::infinity();
   Solution chosen = all[0];
   if (!(best <= others)) {
     n = enumerate(t06, &prefer, prefer[5], 8, all.data(), nullptr);
     best = std::numeric_limits<double>::infinity();
     for (int s = 0; s < n; ++s) {
-      const double d2 = place(all[s]);
+      const double d2 = placeNear(model, q, all[s]);
       if (d2 < best) {
         best = d2;
         chosen = all[s];

@@ -49,6 +49,11 @@ const std::vector<ParameterDecl>& plannerParameters() {
       {"ik_branches", K::Integer, 1, 1000, "distinct IK branches kept per closed-chain (CG∩CP) sample",
        [](const PlannerSettings& s) { return double(s.ikBranches); },
        [](PlannerSettings& s, double v) { s.ikBranches = int(v); }},
+      {"analytic_ik", K::Switch, 0, 1,
+       "closed-form IK for an arm of the UR type (the sampler's closures, Type1 continuation, escapes; a mobile "
+       "base held where it is); off = the numerical IK (Levenberg-Marquardt with ik_restarts) everywhere",
+       [](const PlannerSettings& s) { return double(s.analyticIk); },
+       [](PlannerSettings& s, double v) { s.analyticIk = v != 0.0; }},
       {"local_sampling", K::Real, 0.0, 1.0,
        "share of NEW_CONFIG draws taken near a random graph node instead of uniformly (0 = the paper's uniform draws)",
        [](const PlannerSettings& s) { return s.localSampling; }, [](PlannerSettings& s, double v) { s.localSampling = v; }},

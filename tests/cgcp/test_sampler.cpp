@@ -2,6 +2,7 @@
 // draw of the active joints, IK branches and continuation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "cgcp_test_scenes.h"
@@ -194,6 +195,42 @@ TEST(ClosedChainSampler, RealUr5YieldsSeveralDistinctIkBranches) {
   for (std::size_t i = 0; i < branches.size(); ++i)
     for (std::size_t j = i + 1; j < branches.size(); ++j)
       EXPECT_GT(scene->robot.distance(branches[i].q, branches[j].q), 0.1);
+}
+
+// The closed form (UrArmIk) and Levenberg-Marquardt with many restarts find the same branches: on
+// the bundled arm (fixed base) and the mobile arm (base drawn first, then held).
+TEST(ClosedChainSampler, TheClosedFormFindsTheBranchesTheNumericalIkFinds) {
+  for (const int which : {0, 1}) {
+    const auto scene = loadCgcpTestScene(cgcpTestScenes()[static_cast<std::size_t>(which)]);
+    const CollisionWorld world(scene);
+    CollisionContext ctx(world);
+    PlannerSettings closedForm = scene->planner, numerical = scene->planner;
+    closedForm.analyticIk = true;
+    numerical.analyticIk = false;
+    closedForm.ikBranches = numerical.ikBranches = 8;
+    closedForm.ikRestarts = numerical.ikRestarts = 300;  // enough to meet every branch
+    ASSERT_TRUE(passiveArmIk(*scene, closedForm)) << scene->name;
+    ASSERT_FALSE(passiveArmIk(*scene, numerical));
+    KinematicsData kin(scene->robot);
+    std::mt19937_64 draw(41);
+    int compared = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      ClosedChainSampler a(world, closedForm), b(world, numerical);
+      const std::uint64_t seed = draw();
+      std::mt19937_64 ra(seed), rb(seed);  // the same parameter and base draws in both
+      const std::vector<CgcpConfig> exact = a.sample(ctx, ra), found = b.sample(ctx, rb);
+      for (const CgcpConfig& c : exact) EXPECT_LT(cgcpResidual(*scene, c, kin), 1e-9) << scene->name;
+      for (const CgcpConfig& f : found) {
+        ++compared;
+        double nearest = 1e9;
+        for (const CgcpConfig& e : exact)
+          if (e.grasp == f.grasp && e.placement == f.placement && e.qGrasp == f.qGrasp && e.qPlace == f.qPlace)
+            nearest = std::min(nearest, scene->robot.distance(e.q, f.q));
+        EXPECT_LT(nearest, 1e-6) << scene->name << ", trial " << trial << ": a numerical branch the closed form missed";
+      }
+    }
+    EXPECT_GT(compared, 20) << scene->name;
+  }
 }
 
 TEST(ClosedChainSampler, RejectsMalformedRequests) {

@@ -16,8 +16,8 @@ namespace {
 
 std::shared_ptr<const Scene> scene(const std::string& name) { return loadScene(sourcePath("scenes/" + name + "/scene.yaml")); }
 
-// Seed 1 of scene s with `change` applied to its settings, under a generous time limit: CI
-// machines are slower than the figures in docs/benchmarks.md.
+// Seed 1 of scene s (unless `change` sets another) with `change` applied to its settings, under a
+// generous time limit: CI machines are slower than the figures in docs/benchmarks.md.
 PlanResult solveSeed1(const std::shared_ptr<const Scene>& s, const std::function<void(PlannerSettings&)>& change = {}) {
   PlannerSettings p = s->planner;
   p.seed = 1;
@@ -290,18 +290,29 @@ TEST(ManipulationPlanner, LazyStaticRoadmapChecksTheEdgesItsQueriesUse) {
 }
 
 TEST(ManipulationPlanner, TrappedEndsAreNotTriedAgainWhileExpanding) {
-  // The Cage sets trapped_end_failures 3: the same seed without the limit plans every query the
-  // expansion draws, however often its end has left RRT-Connect's tree at its root before.
+  // The Cage sets trapped_end_failures 3: the same seeds without the limit plan every query the
+  // expansion draws, however often its end has left RRT-Connect's tree at its root before. What
+  // the limit saves is the long runs' repeated failures, so the checks are compared over four
+  // seeds (one seed alone may go either way: seed 1 takes 29,911 with it and 22,030 without).
   auto s = scene("cage");
   ASSERT_EQ(s->planner.trappedEndFailures, 3);
-  const PlanResult limited = solveSeed1(s), unlimited = solveSeed1(s, [](PlannerSettings& p) { p.trappedEndFailures = 0; });
-  ASSERT_TRUE(limited.solved) << limited.reason;
-  ASSERT_TRUE(unlimited.solved) << unlimited.reason;
-  EXPECT_TRUE(PathValidator(s).validate(limited).valid);
-  EXPECT_EQ(unlimited.stats.at("skipped_queries").get<int>(), 0);
-  EXPECT_GT(limited.stats.at("skipped_queries").get<int>(), 0);
+  std::uint64_t limitedChecks = 0, unlimitedChecks = 0;
   const auto checks = [](const PlanResult& r) { return r.stats.at("collision_checks").get<std::uint64_t>(); };
-  EXPECT_LT(checks(limited), checks(unlimited));
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const PlanResult limited = solveSeed1(s, [&](PlannerSettings& p) { p.seed = seed; });
+    const PlanResult unlimited = solveSeed1(s, [&](PlannerSettings& p) {
+      p.seed = seed;
+      p.trappedEndFailures = 0;
+    });
+    ASSERT_TRUE(limited.solved) << "seed " << seed << ": " << limited.reason;
+    ASSERT_TRUE(unlimited.solved) << "seed " << seed << ": " << unlimited.reason;
+    EXPECT_TRUE(PathValidator(s).validate(limited).valid) << "seed " << seed;
+    EXPECT_EQ(unlimited.stats.at("skipped_queries").get<int>(), 0);
+    EXPECT_GT(limited.stats.at("skipped_queries").get<int>(), 0) << "seed " << seed;
+    limitedChecks += checks(limited);
+    unlimitedChecks += checks(unlimited);
+  }
+  EXPECT_LT(limitedChecks, unlimitedChecks);
 }
 
 TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {

@@ -65,6 +65,7 @@ struct PlannerSettings {
   double rrtRange = 0.5;       // rad: RRT-Connect extension step in joint space
   int ikRestarts = 40;         // random IK restarts per closed-chain sample (CG∩CP)
   int ikBranches = 8;          // distinct IK branches kept per closed-chain sample
+  bool analyticIk = true;      // closed-form IK where the arm allows it (UrArmIk); off: numerical everywhere
   double localSampling = 0.0;  // share of NEW_CONFIG draws near a graph node (0: uniform only)
   double localSamplingScale = 0.02;  // their spread, as a fraction of each parameter range
   double extension = 0.0;      // share of expansions that grow a component along a Type1 path (0: paper)

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "regrasp/analytic_ik.h"
 #include "regrasp/collision.h"
 #include "regrasp/motion.h"
 
@@ -44,6 +45,16 @@ struct PlanarBase {
 /// The scene's planar base, or nullopt (no active joint upstream of the shoulder, other active
 /// joints, a tilted shoulder). `kin` is scratch space for the forward kinematics.
 std::optional<PlanarBase> findPlanarBase(const Scene& scene, KinematicsData& kin);
+
+/// The closed-form IK of the passive sub-chain when it is a UR-type arm (UrArmIk: the last six
+/// joints to the end effector, whatever moves them) and `settings.analyticIk` asks for it.
+std::optional<UrArmIk> passiveArmIk(const Scene& scene, const PlannerSettings& settings);
+/// The arm's first frame in the world at q (its active joints' values; `kin` scratch space).
+Pose passiveArmFrame0(const Scene& scene, const UrArmIk& ik, const VectorX& q, KinematicsData& kin);
+/// Closes the passive sub-chain in closed form: q's passive variables become the solution nearest
+/// them that puts the tool at `toolTarget`, its active ones held; false (q unchanged) when none
+/// lies within the bounds. `kin` is scratch space (the arm's first frame when a base moves it).
+bool closeNearest(const Scene& scene, const UrArmIk& ik, const Pose& toolTarget, VectorX& q, KinematicsData& kin);
 
 /// Distance between two CG∩CP configurations: robot joint distance plus the Euclidean
 /// distances of the grasp and placement parameters (only meaningful for the same (i, j)).

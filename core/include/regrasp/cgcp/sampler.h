@@ -76,6 +76,10 @@ private:
   bool samplePlanarBase(const Pose& toolTarget, VectorX& q, std::mt19937_64& rng);
   bool sampleRejection(const Pose& toolTarget, VectorX& q, std::mt19937_64& rng);
   void sampleUniform(const std::vector<int>& vars, VectorX& q, std::mt19937_64& rng) const;
+  /// Up to ik_branches distinct closures of the passive joints of q (the active ones set) that
+  /// put the tool at `target`: by the closed-form IK when the arm allows, else by numerical IK
+  /// from q's passive values and random restarts.
+  std::vector<VectorX> passiveBranches(const Pose& target, const VectorX& q, std::mt19937_64& rng);
 
   const CollisionWorld& world_;
   PlannerSettings settings_;
@@ -85,6 +89,7 @@ private:
   std::vector<int> upstreamActive_, downstreamActive_;
   ActiveSampling activeSampling_ = ActiveSampling::None;
   std::optional<PlanarBase> planar_;  // when activeSampling_ is PlanarBase
+  std::optional<UrArmIk> armIk_;      // the passive joints' closed-form IK, when there is one
   SamplerCounters counters_;
 };
 

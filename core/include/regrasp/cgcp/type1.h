@@ -82,6 +82,7 @@ private:
   PlannerSettings settings_;
   MotionMetric metric_;
   std::optional<PlanarBase> planar_;  // a planar base, interpolated about the target
+  std::optional<UrArmIk> armIk_;      // the passive joints' closed-form IK, when there is one
   KinematicsData kin_;
   std::vector<bool> passive_;  // per variable
   double lastDt_ = 0.0;  // parameter step of the last accepted state (for the predictor)
