@@ -228,8 +228,7 @@ std::vector<VectorX> ClosedChainSampler::passiveBranches(const Pose& target, con
     if (best < 0) break;  // every branch taken, or outside the joint limits
     taken[static_cast<std::size_t>(best)] = true;
     VectorX x = q;
-    for (int i = 0; i < 6; ++i) x[armIk_->variables()[static_cast<std::size_t>(i)]] = chosen[static_cast<std::size_t>(i)];
-    s.robot.enforceBounds(x);
+    armIk_->assign(s.robot, chosen, x);
     const bool distinct = std::none_of(out.begin(), out.end(), [&](const VectorX& o) {
       return s.robot.distance(o, x) < request.distinctThreshold;
     });

@@ -31,7 +31,7 @@ std::optional<DhStep> dhStep(const Pose& origin) {
 
 bool near(double x, double y) { return std::abs(x - y) <= kExact; }
 
-double angleGap(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
+double angleGap(double a, double b) { return std::abs(wrapAngle(a - b)); }
 
 }  // namespace
 
@@ -207,9 +207,13 @@ bool UrArmIk::solveNearest(const RobotModel& model, const Pose& frame0, const Po
     }
   }
   if (!std::isfinite(best)) return false;
-  for (int i = 0; i < 6; ++i) q[variables_[i]] = chosen[i];
-  model.enforceBounds(q);  // continuous joints wrapped as everywhere else
+  assign(model, chosen, q);
   return true;
+}
+
+void UrArmIk::assign(const RobotModel& model, const Solution& s, VectorX& q) const {
+  for (int i = 0; i < 6; ++i) q[variables_[i]] = s[i];
+  model.enforceBounds(q);  // continuous joints wrapped as everywhere else
 }
 
 }  // namespace regrasp

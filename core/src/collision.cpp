@@ -326,9 +326,10 @@ namespace {
 
 // Ericson, Real-Time Collision Detection, §4.4.1, in A's frame: visit(gap, length, axis) for each
 // of the 15 axes, gap / length being the separation along the unit axis, `axis(length)` the unit
-// axis in A's frame (a caller that wants only separating axes divides only for those). Edge pairs that are nearly parallel are skipped:
-// their axis is ill-defined, and a skipped axis only loosens the bound. The nine edge pairs are
-// written out (edgeAxis) because this runs for every pending pair of a certified check.
+// axis in A's frame (a caller that wants only separating axes divides only for those). Edge pairs
+// that are nearly parallel are skipped: their axis is ill-defined, and a skipped axis only loosens
+// the bound. The nine edge pairs are written out (edgeAxis) because this runs for every pending
+// pair of a certified check.
 template <int I, int J, class Visit>
 inline void edgeAxis(const Vec3& ea, const Vec3& eb, const Eigen::Matrix3d& R, const Eigen::Matrix3d& absR, const Vec3& t,
                      Visit& visit) {

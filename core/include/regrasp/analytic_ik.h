@@ -39,6 +39,8 @@ public:
   /// Takes each angle of `s` at its turn nearest q's value, or the nearer other turn within the
   /// bounds; returns the squared distance from q's six values, infinite when the bounds exclude s.
   double placeNear(const RobotModel& model, const VectorX& q, Solution& s) const;
+  /// Writes `s` into q's six variables (continuous ones wrapped into their range).
+  void assign(const RobotModel& model, const Solution& s, VectorX& q) const;
 
   /// The arm's variables, base to tip.
   const std::array<int, 6>& variables() const { return variables_; }
