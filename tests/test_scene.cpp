@@ -142,3 +142,27 @@ TEST(Scene, PackagePathResolvesRealRobots) {
   EXPECT_EQ(s->robot.dof(), 6);
   EXPECT_GT(s->disabledPairs.size(), 0u);
 }
+
+TEST(Scene, StowPostureNamesJointsWithinTheirLimits) {
+  const std::string gripper = "gripper_links: [left_finger, right_finger]";
+  const auto withStow = [&](const std::string& stow) { return replaced(cageText(), gripper, gripper + "\n  stow: " + stow); };
+  auto s = loadScene(writeTemp("stow.yaml", withStow("{elbow_joint: -2.0, shoulder_lift_joint: -pi/2}")));
+  ASSERT_EQ(s->stow.size(), 2u);
+  EXPECT_EQ(s->stow[0].first, s->robot.variableIndex("elbow_joint"));
+  EXPECT_DOUBLE_EQ(s->stow[0].second, -2.0);
+  EXPECT_EQ(s->stow[1].first, s->robot.variableIndex("shoulder_lift_joint"));
+  EXPECT_DOUBLE_EQ(s->stow[1].second, -M_PI / 2);
+  EXPECT_TRUE(loadScene(writeTemp("nostow.yaml", cageText()))->stow.empty());
+
+  LoadError e = loadError("stow-joint.yaml", withStow("{knee_joint: 0}"));
+  EXPECT_NE(e.reason().find("robot.stow.knee_joint"), std::string::npos) << e.what();
+  EXPECT_NE(e.reason().find("unknown joint variable 'knee_joint'"), std::string::npos) << e.what();
+  // The scene's joint_limits ([-pi, 0] for the elbow) apply, not only the URDF's ([-pi, pi]).
+  e = loadError("stow-limit.yaml", withStow("{elbow_joint: 1}"));
+  EXPECT_NE(e.reason().find("robot.stow.elbow_joint"), std::string::npos) << e.what();
+  EXPECT_NE(e.reason().find("outside the joint's limits [-3.14159, 0]"), std::string::npos) << e.what();
+  e = loadError("stow-nan.yaml", withStow("{elbow_joint: .nan}"));
+  EXPECT_NE(e.reason().find("NaN"), std::string::npos) << e.what();
+  e = loadError("stow-list.yaml", withStow("[0, 1]"));
+  EXPECT_NE(e.reason().find("expected a non-empty mapping joint: value"), std::string::npos) << e.what();
+}

@@ -92,9 +92,9 @@ struct ConnectionPlanner::Impl {
     auto ik = settings.analyticIk ? UrArmIk::detect(world.scene().robot, world.scene().endEffector) : std::nullopt;
     return ik && ik->fixedBase() ? ik : std::nullopt;
   }();
-  // Query vertices after the roadmap nodes: start, goal, and the escape configurations of
-  // each (absent ones have no edges).
-  static constexpr int kQueryVertices = 4;
+  // Query vertices after the roadmap nodes: start, goal, the escape configurations of each,
+  // and each end's escape (or the end) in the scene's stow posture (absent ones have no edges).
+  static constexpr int kQueryVertices = 6;
   std::vector<VectorX> queryVertices;
   std::vector<QueryEdge> queryEdges;                        // edge id = roadmap.edgeCount() + k
   std::vector<std::vector<std::pair<int, int>>> extraAdj;   // query edges by node (size N + 2)
@@ -125,6 +125,7 @@ struct ConnectionPlanner::Impl {
   int startNode() const { return roadmap.nodeCount(); }
   int goalNode() const { return roadmap.nodeCount() + 1; }
   int escapeNode(int end) const { return roadmap.nodeCount() + 2 + (end == goalNode() ? 1 : 0); }
+  int stowNode(int end) const { return roadmap.nodeCount() + 4 + (end == goalNode() ? 1 : 0); }
   int vertexCount() const { return roadmap.nodeCount() + kQueryVertices; }
   const VectorX& vertex(int v) const {
     return v < roadmap.nodeCount() ? roadmap.node(v) : queryVertices[v - roadmap.nodeCount()];
@@ -234,13 +235,36 @@ struct ConnectionPlanner::Impl {
     }
     if (nodeLabel[escapeNode(startNode())] != NodeLabel::Invalid && nodeLabel[escapeNode(goalNode())] != NodeLabel::Invalid)
       addQueryEdge(escapeNode(startNode()), escapeNode(goalNode()));
+    addStowed();
+  }
+
+  /// Each end stowed where it stands (Scene::stow, from its escape when it has one), linked to
+  /// it and to the other end's: from a grasp at a wall the robot tucks its arm in place, and the
+  /// roadmap's stowed layer carries it through the passage that only the stowed robot fits
+  /// (MobM: seeds 1-20 at 30 s, 20 solved with the stowed vertices and layer against 15 without).
+  void addStowed() {
+    const std::vector<std::pair<int, double>>& stow = world.scene().stow;
+    for (int end : {startNode(), goalNode()}) {
+      const int s = stowNode(end);
+      if (stow.empty()) {
+        nodeLabel[s] = NodeLabel::Invalid;
+        continue;
+      }
+      const int from = nodeLabel[escapeNode(end)] == NodeLabel::Invalid ? end : escapeNode(end);
+      VectorX q = vertex(from);
+      for (const auto& [v, x] : stow) q[v] = x;
+      queryVertices[s - roadmap.nodeCount()] = q;
+      addQueryEdge(from, s);
+    }
+    if (!stow.empty()) addQueryEdge(stowNode(startNode()), stowNode(goalNode()));
   }
 
   // Start, goal and their escapes are linked to their k nearest roadmap nodes; the links are
   // checked only when the search wants them, like every other edge.
   void linkToRoadmap() {
     const int k = std::max(1, settings.staticRoadmapNeighbors);
-    for (int v : {startNode(), goalNode(), escapeNode(startNode()), escapeNode(goalNode())}) {
+    for (int v : {startNode(), goalNode(), escapeNode(startNode()), escapeNode(goalNode()), stowNode(startNode()),
+                  stowNode(goalNode())}) {
       if (nodeLabel[v] == NodeLabel::Invalid) continue;
       for (const auto& [d, n] : roadmap.index().kNearest(vertex(v), k)) addQueryEdge(v, n);
     }
@@ -396,7 +420,9 @@ struct ConnectionPlanner::Impl {
     if (l == NodeLabel::Unknown) {
       dirtyNodes.push_back(v);
       bool free;
-      if (v >= roadmap.nodeCount())  // an escape configuration: all pairs
+      if (v == stowNode(startNode()) || v == stowNode(goalNode()))  // not a roadmap node: all pairs
+        free = ctx->valid(vertex(v), query->object);
+      else if (v >= roadmap.nodeCount())  // an escape configuration: all pairs
         free = checkedAsEnd(v == escapeNode(startNode()) ? startNode() : goalNode(), true);
       else
         free = (cullByBoxes && !mayTouchObject(roadmap.nodeBoxes(v))) || ctx->objectValid(roadmap.node(v), query->object);
@@ -726,6 +752,7 @@ struct ConnectionPlanner::Impl {
     options.connectRange = settings.rrtRange;
     options.step = settings.stepSize;
     options.lazy = settings.staticRoadmapLazy;
+    options.stow = world.scene().stow;
     const Scene& scene = world.scene();
     const std::uint64_t key = staticRoadmapKey(scene, options, metric, seed);
     info = StaticRoadmapInfo{};

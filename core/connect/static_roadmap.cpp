@@ -317,7 +317,9 @@ StaticRoadmap buildStaticRoadmap(CollisionContext& ctx, const MotionMetric& moti
   const long long maxSamples = static_cast<long long>(options.nodes) * options.maxSamplesPerNode;
   for (long long tries = 0; roadmap.nodeCount() < options.nodes && tries < maxSamples; ++tries) {
     if (stop()) return roadmap;
-    const VectorX q = sampleUniform(model, rng);
+    VectorX q = sampleUniform(model, rng);
+    if (roadmap.nodeCount() % 2 == 1)
+      for (const auto& [v, x] : options.stow) q[v] = x;
     if (!ctx.robotValid(q)) continue;
     boxes.clear();
     linkBodyBoxes(world, ctx.kinematics(), boxes, kSweepMargin);
@@ -443,6 +445,10 @@ std::uint64_t staticRoadmapKey(const Scene& scene, const StaticRoadmapOptions& o
   h.value(options.connectIterations);
   h.value(options.connectRange);
   h.value(options.lazy);
+  for (const auto& [v, x] : options.stow) {  // none: the keys of roadmaps cached before stow existed
+    h.value(v);
+    h.value(x);
+  }
   h.vec(metric.weights());
   h.value(seed);
   return h.h;

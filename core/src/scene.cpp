@@ -447,7 +447,7 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
   // Robot.
   const YAML::Node rn = r.required(root, "", "robot");
   r.checkKeys(rn, "robot", {"urdf", "srdf", "base", "planar_base", "end_effector", "tool", "gripper_links",
-                            "passive_joints", "disable_collisions", "joint_limits", "link_shapes", "convex_hulls"});
+                            "passive_joints", "disable_collisions", "joint_limits", "link_shapes", "convex_hulls", "stow"});
   const std::string urdfKey = r.string(r.required(rn, "robot", "urdf"), "robot.urdf");
   RobotLoadOptions ro;
   ro.resolver = resolver;
@@ -484,6 +484,22 @@ std::shared_ptr<const Scene> readScene(const std::string& path, const SceneLoadO
       if (!(lo <= hi))
         r.fail(kv.second, key, "does not overlap the URDF limits [" + Reader::fmt(var.lower) + ", " + Reader::fmt(var.upper) + "]");
       s.robot.setBounds(v, lo, hi);
+    }
+  }
+  if (rn["stow"]) {
+    // Read after joint_limits: a stowed value must lie within the task's bounds.
+    const YAML::Node st = rn["stow"];
+    if (!st.IsMap() || st.size() == 0) r.fail(st, "robot.stow", "expected a non-empty mapping joint: value");
+    for (const auto& kv : st) {
+      const std::string name = r.keyName(kv.first, "robot.stow");
+      const std::string key = "robot.stow." + name;
+      const int v = s.robot.variableIndex(name);
+      if (v < 0) r.fail(kv.first, key, "unknown joint variable '" + name + "' in " + urdfPath);
+      const double x = r.number(kv.second, key);
+      const Variable& var = s.robot.variables()[v];
+      if (!var.continuous && (x < var.lower || x > var.upper))
+        r.fail(kv.second, key, Reader::fmt(x) + " is outside the joint's limits [" + Reader::fmt(var.lower) + ", " + Reader::fmt(var.upper) + "]");
+      s.stow.emplace_back(v, x);
     }
   }
   s.robotBase = r.pose(rn["base"], "robot.base");

@@ -14,6 +14,11 @@ robot:
   end_effector: tcp
   gripper_links: [left_finger, right_finger]
   disable_collisions: [[arm_base_link, upper_arm_link]]  # the shoulder housings overlap by design
+  # The arm tucked, as at the start and goal: the posture in which the robot fits the tunnel. Every
+  # transit and transfer query may tuck the arm where each of its ends stands, and half the static
+  # roadmap's nodes hold it, so their edges drive the base with the arm tucked.
+  stow: {shoulder_pan_joint: 0, shoulder_lift_joint: -3.1, elbow_joint: -1.1, wrist_1_joint: 0.5,
+         wrist_2_joint: -1.5708, wrist_3_joint: 0}
 
 obstacles:
   - name: floor

@@ -489,3 +489,69 @@ TEST_F(Cage, TransferQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::T
 
 }  // namespace
 }  // namespace regrasp
+
+namespace regrasp {
+namespace {
+
+// MobM's robot reaches the far side of the dividing wall only through the tunnel under the X, and
+// only with its arm stowed (robot.stow): half the static roadmap's nodes hold that posture, and a
+// query tucks the arm where each end stands.
+TEST(StowedTravel, TheArmTucksInPlaceAndTheStowedLayerCrossesTheTunnel) {
+  const std::string path = std::string(REGRASP_SOURCE_DIR) + "/scenes/mobm/scene.yaml";
+  auto scene = loadScene(path);
+  ASSERT_FALSE(scene->stow.empty()) << path << " names no robot.stow";
+  CollisionWorld world(scene);
+  CollisionContext ctx(world);
+  ConnectionPlanner planner(world, scene->planner, 3);
+  planner.buildStaticRoadmap(ctx, StopCondition());
+  const auto stowed = [&](VectorX q) {
+    for (const auto& [v, x] : scene->stow) q[v] = x;
+    return q;
+  };
+  const StaticRoadmap& roadmap = planner.roadmap();
+  for (int i = 1; i < roadmap.nodeCount() && i < 300; i += 2)  // the sampled nodes; joining adds others
+    EXPECT_EQ(roadmap.node(i), stowed(roadmap.node(i))) << "node " << i;
+  EXPECT_NE(roadmap.node(0), stowed(roadmap.node(0)));
+
+  // The arm reaching out on either side of the wall, where it does not fit the tunnel.
+  VectorX from = scene->start.robot, to = scene->goal.robot;
+  VectorX reach(6);
+  reach << 0.0, -1.2, 1.0, -1.4, -1.5708, 0.0;
+  from.tail(6) = reach;
+  to.tail(6) = reach;
+  ASSERT_TRUE(ctx.robotValid(from));
+  ASSERT_TRUE(ctx.robotValid(to));
+  ConnectionQuery q;
+  q.from = from;
+  q.to = to;
+  q.object = ObjectState::absent();
+  q.budgetSeconds = 60.0;
+  const ConnectionResult r = planner.plan(q, ctx, StopCondition());
+  ASSERT_TRUE(r.solved()) << toString(r.status);
+  std::string why;
+  EXPECT_TRUE(pathValid(ctx, planner.motionMetric(), r.path, q.object, kValidationResolution * scene->planner.stepSize, &why))
+      << why;
+  // The robot drives through the tunnel (y = 0) stowed, on the roadmap.
+  int crossings = 0;
+  for (std::size_t i = 1; i < r.path.size(); ++i)
+    if (r.path[i - 1][1] * r.path[i][1] <= 0.0) {
+      ++crossings;
+      EXPECT_EQ(r.path[i - 1], stowed(r.path[i - 1])) << r.path[i - 1].transpose();
+      EXPECT_EQ(r.path[i], stowed(r.path[i])) << r.path[i].transpose();
+    }
+  EXPECT_GE(crossings, 1);
+  EXPECT_EQ(r.repairs, 0);
+  // Without the posture the roadmap crosses only by the chain its component-joining RRT-Connect
+  // laid, and the query repairs its way there.
+  auto bare = std::make_shared<Scene>(*scene);
+  bare->stow.clear();
+  CollisionWorld bareWorld(bare);
+  CollisionContext bareCtx(bareWorld);
+  ConnectionPlanner barePlanner(bareWorld, bare->planner, 3);
+  barePlanner.buildStaticRoadmap(bareCtx, StopCondition());
+  const ConnectionResult r2 = barePlanner.plan(q, bareCtx, StopCondition());
+  EXPECT_LT(r.checks, r2.checks) << toString(r2.status);
+}
+
+}  // namespace
+}  // namespace regrasp

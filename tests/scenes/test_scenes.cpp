@@ -124,6 +124,13 @@ TEST(BundledScenes, MobM) {
   const Pose a = s->placements[s->start.domain].objectPose(s->start.params);
   const Pose b = s->placements[s->goal.domain].objectPose(s->goal.params);
   EXPECT_LT(a.translation().y() * b.translation().y(), 0.0);
+  // The robot travels stowed as it starts and ends: the arm tucked, the base free.
+  ASSERT_EQ(s->stow.size(), 6u);
+  for (const auto& [v, x] : s->stow) {
+    EXPECT_GE(v, 3) << "the base is not stowed";
+    EXPECT_NEAR(x, s->start.robot[v], 1e-4) << s->robot.variables()[static_cast<std::size_t>(v)].name;
+    EXPECT_NEAR(x, s->goal.robot[v], 1e-4) << s->robot.variables()[static_cast<std::size_t>(v)].name;
+  }
 }
 
 TEST(BundledScenes, KR5) {

@@ -86,6 +86,9 @@ public:
   std::vector<int> passiveVariables;// solved by IK in closed chains (last 6 arm joints)
   std::vector<int> activeVariables; // the rest
   std::vector<std::pair<int, int>> disabledPairs;  // link pairs never checked
+  // robot.stow: (variable, value) of the posture the robot travels in, e.g. a mobile
+  // manipulator's arm tucked to pass a narrow doorway; empty when the scene names none.
+  std::vector<std::pair<int, double>> stow;
   std::vector<LinkGeometry> linkGeometries;        // scene shapes fixed to robot links
   std::vector<ConvexHullSpec> convexHulls;  // robot.convex_hulls
   std::vector<Obstacle> obstacles;

@@ -100,6 +100,10 @@ struct StaticRoadmapOptions {
   /// RRT-Connect iterations per attempt to join a component to the largest one (0: none).
   int connectIterations = 0;
   double connectRange = 0.5;   // their extension step (rad, joint space)
+  /// (variable, value) of a travel posture (Scene::stow): every other node holds it, so that
+  /// those nodes, nearest each other in joint space, link into a layer of motions of the rest
+  /// of the robot (a mobile base driving with its arm tucked). Empty: uniform nodes only.
+  std::vector<std::pair<int, double>> stow;
 };
 
 /// Samples `nodes` uniform robot-valid configurations, then links each to its k nearest
