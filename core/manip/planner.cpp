@@ -247,8 +247,29 @@ struct ManipulationPlanner::Impl {
   }
 
   // ---- Type2 adjacency (§4.1): through (g1, p2) or (g2, p1) -----------------------------
+  // A robot with active joints in the closed chain (MobM's base) reaches an intermediate node
+  // from anywhere in a 3-D family; an arm alone has its few IK branches.
+  bool redundant() const { return !scene->activeVariables.empty(); }
+
+  // The configuration near which the intermediate node of a Type2 link a -> mid -> b is closed.
+  // A redundant robot closes it near the end its transfer joins: the transfer is the motion
+  // that cannot go far (MobM's frame does not pass the wall), the transit to the other end can,
+  // and the dichotomic transform chooses its intermediate nodes alike. (On the arm alone, near a
+  // for both variants: near the transfer's end cost MulGP 62,746 checks at the median of seeds
+  // 1-20, closed from it 94,311, against 48,579.5.)
+  const VectorX& midSeed(const VectorX& a, const VectorX& b, bool transferFirst) const {
+    return transferFirst || !redundant() ? a : b;
+  }
+
+  // The intermediate node at (grasp, placement): a redundant robot's closed from `near` itself
+  // when it can be (the base stays where it stands), else the draw's closure nearest `near`.
   std::vector<CgcpConfig> intermediates(int grasp, const VectorX& qg, int placement, const VectorX& qp, const VectorX& near) {
     const Stopwatch sw;
+    if (redundant())
+      if (auto c = sampler.closeNear(grasp, qg, placement, qp, near, ctx)) {
+        cgcpTime += sw.seconds();
+        return {*c};
+      }
     std::vector<CgcpConfig> mids = sampler.close(grasp, qg, placement, qp, ctx, rng);
     cgcpTime += sw.seconds();
     std::sort(mids.begin(), mids.end(), [&](const CgcpConfig& x, const CgcpConfig& y) {
@@ -263,7 +284,7 @@ struct ManipulationPlanner::Impl {
       const bool twoA = t == EdgeType::Type2a;
       const CgcpConfig& g = twoA ? a : b;  // whose grasp the intermediate node keeps
       const CgcpConfig& p = twoA ? b : a;  // whose placement
-      for (const CgcpConfig& mid : intermediates(g.grasp, g.qGrasp, p.placement, p.qPlace, a.q)) {
+      for (const CgcpConfig& mid : intermediates(g.grasp, g.qGrasp, p.placement, p.qPlace, midSeed(a.q, b.q, twoA))) {
         if (stop()) return std::nullopt;
         std::optional<Segment> first, second;
         if (twoA) {
@@ -860,7 +881,7 @@ struct ManipulationPlanner::Impl {
         const VectorX& qp = transferFirst ? sj.params : si.params;
         const int graspBefore = i > 0 && segs[i - 1].kind == Segment::Kind::Transfer ? segs[i - 1].domain : -1;
         const int graspAfter = j + 1 < segs.size() && segs[j + 1].kind == Segment::Kind::Transfer ? segs[j + 1].domain : -1;
-        for (const CgcpConfig& mid : intermediates(grasp, qg, placement, qp, qa)) {
+        for (const CgcpConfig& mid : intermediates(grasp, qg, placement, qp, midSeed(qa, qb, transferFirst))) {
           std::optional<Segment> first, second;
           if (transferFirst) {
             first = transfer(qa, mid.q, grasp, qg, false);
