@@ -241,7 +241,8 @@ struct ConnectionPlanner::Impl {
   /// Each end stowed where it stands (Scene::stow, from its escape when it has one), linked to
   /// it and to the other end's: from a grasp at a wall the robot tucks its arm in place, and the
   /// roadmap's stowed layer carries it through the passage that only the stowed robot fits
-  /// (MobM: seeds 1-20 at 30 s, 20 solved with the stowed vertices and layer against 15 without).
+  /// (MobM, seeds 1-20 at 30 s: 19 solved with the stowed vertices and layer, 7.5 s CPU at the
+  /// median, against 13 in 12.3 s without).
   void addStowed() {
     const std::vector<std::pair<int, double>>& stow = world.scene().stow;
     for (int end : {startNode(), goalNode()}) {

@@ -135,9 +135,9 @@ planner:
   time_limit: 60
   ik_branches: 4
   ik_restarts: 20
-  # The arm's closures by the numerical IK, not the closed form (which the Cage and MulGP use):
-  # seeds 21-60 at 30 s, side by side in one hour, 25 solved with it against 21 in closed form.
-  analytic_ik: false
+  # The arm closes in closed form (analytic_ik, the default): with the stowed travel, seeds 1-60 at
+  # 30 s, 59 solved in 2.2 s CPU at the median, against 58 in 4.1 s by the numerical IK (which, before
+  # the stowed travel, solved 25 of seeds 21-60 against the closed form's 21).
   # Components grow along CG∩CP by extensions (docs/architecture.md), as in the Cage: seeds 1-12
   # at 60 s, 7 solved with 0.5 against 4 without. Local sampling (the Cage's 0.5) solved none of 1-6.
   extension: 0.5
