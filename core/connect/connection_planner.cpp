@@ -260,8 +260,8 @@ struct ConnectionPlanner::Impl {
     if (!stow.empty()) addQueryEdge(stowNode(startNode()), stowNode(goalNode()));
   }
 
-  // Start, goal and their escapes are linked to their k nearest roadmap nodes; the links are
-  // checked only when the search wants them, like every other edge.
+  // Start, goal, their escapes and their stowed vertices are linked to their k nearest roadmap
+  // nodes; the links are checked only when the search wants them, like every other edge.
   void linkToRoadmap() {
     const int k = std::max(1, settings.staticRoadmapNeighbors);
     for (int v : {startNode(), goalNode(), escapeNode(startNode()), escapeNode(goalNode()), stowNode(startNode()),

@@ -487,12 +487,6 @@ TEST_F(Cage, AQueryIsAnsweredAsOnAFreshPlanner) {
 }
 TEST_F(Cage, TransferQueriesSucceedAndValidate) { solveBatch(DrawnQuery::Kind::Transfer); }
 
-}  // namespace
-}  // namespace regrasp
-
-namespace regrasp {
-namespace {
-
 // MobM's robot reaches the far side of the dividing wall only through the tunnel under the X, and
 // only with its arm stowed (robot.stow): half the static roadmap's nodes hold that posture, and a
 // query tucks the arm where each end stands.
