@@ -96,6 +96,11 @@ int cmdInfo(const std::vector<std::string>& argv, std::ostream& out, std::ostrea
   out << "\n  gripper links:";
   for (int l : s.gripperLinks) out << " " << m.links()[l].name;
   out << "\n  disabled collision pairs: " << s.disabledPairs.size() << "\n";
+  if (!s.stow.empty()) {
+    out << "  stow (travel posture):";
+    for (const auto& [v, x] : s.stow) out << " " << m.variables()[static_cast<std::size_t>(v)].name << " " << x;
+    out << "\n";
+  }
   out << "obstacles (" << s.obstacles.size() << "):\n";
   for (const auto& o : s.obstacles) {
     out << "  " << o.name << " at (" << o.pose.translation().transpose() << "):";

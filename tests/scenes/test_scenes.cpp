@@ -118,6 +118,10 @@ TEST(BundledScenes, MulGP) {
 
 TEST(BundledScenes, MobM) {
   auto s = loadBundled("mobm");
+  std::string info;
+  ASSERT_EQ(regrasp::test::runCli({"info", sourcePath("scenes/mobm/scene.yaml")}, &info), 0) << info;
+  EXPECT_NE(info.find("stow (travel posture): shoulder_pan_joint 0 shoulder_lift_joint -3.1 elbow_joint -1.1"), std::string::npos)
+      << info;
   EXPECT_EQ(s->robot.dof(), 9);  // planar base (x, y, yaw) + 6-DoF arm
   EXPECT_EQ(s->activeVariables.size(), 3u);
   // The start and goal lie on opposite sides of the dividing wall (y = 0).
