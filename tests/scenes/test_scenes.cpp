@@ -67,10 +67,12 @@ void expectPlacementsRest(const Scene& s) {
   }
 }
 
-std::shared_ptr<const Scene> loadBundled(const std::string& name) {
+// `info`, when given, receives what `regrasp info` printed.
+std::shared_ptr<const Scene> loadBundled(const std::string& name, std::string* info = nullptr) {
   const std::string file = sourcePath("scenes/" + name + "/scene.yaml");
   std::string out;
   EXPECT_EQ(runCli({"info", file}, &out), 0) << out;  // the user's check: regrasp info
+  if (info) *info = out;
   EXPECT_NE(out.find("start: "), std::string::npos);
   EXPECT_EQ(out.find("INVALID"), std::string::npos) << out;
   auto scene = loadScene(file);
@@ -117,9 +119,8 @@ TEST(BundledScenes, MulGP) {
 }
 
 TEST(BundledScenes, MobM) {
-  auto s = loadBundled("mobm");
   std::string info;
-  ASSERT_EQ(regrasp::test::runCli({"info", sourcePath("scenes/mobm/scene.yaml")}, &info), 0) << info;
+  auto s = loadBundled("mobm", &info);
   EXPECT_NE(info.find("stow (travel posture): shoulder_pan_joint 0 shoulder_lift_joint -3.1 elbow_joint -1.1"), std::string::npos)
       << info;
   EXPECT_EQ(s->robot.dof(), 9);  // planar base (x, y, yaw) + 6-DoF arm
