@@ -117,6 +117,7 @@ struct ConnectionPlanner::Impl {
   // The roadmap edges and nodes whose entries above this query wrote, so that the next one
   // resets those alone: most queries touch a handful of the roadmap's thousands of edges.
   std::vector<int> dirtyEdges, dirtyNodes;
+  int fromTraps = 0, toTraps = 0;  // this query's failed repairs trapped at each end
   bool resetAll = true;  // the roadmap is new: every entry is reset
   VectorX arms;                       // lever arms of this query's resolution
   std::vector<char> continuous;
@@ -182,6 +183,7 @@ struct ConnectionPlanner::Impl {
     }
     dirtyEdges.clear();
     dirtyNodes.clear();
+    fromTraps = toTraps = 0;
     progressUsed = 0;
     arms = motion.leverArms(query->object);
     continuous.resize(arms.size());
@@ -562,8 +564,17 @@ struct ConnectionPlanner::Impl {
   /// Notes a query end as trapped when a failed RRT-Connect call rooted a tree there that never grew.
   void trapped(const RrtConnectResult& r, bool atFrom, bool atTo) {
     if (r.solved()) return;
-    if (atFrom && r.startTreeNodes == 1) result.fromTrapped = true;
-    if (atTo && r.goalTreeNodes == 1) result.toTrapped = true;
+    if (atFrom && r.startTreeNodes == 1) {
+      result.fromTrapped = true;
+      ++fromTraps;
+    }
+    if (atTo && r.goalTreeNodes == 1) {
+      result.toTrapped = true;
+      ++toTraps;
+    }
+  }
+  bool endTrapped() const {
+    return query->trappedEndRepairs > 0 && std::max(fromTraps, toTraps) >= query->trappedEndRepairs;
   }
 
   /// The motion a -> b at the path validator's resolution (half the planning step; Full scope):
@@ -645,6 +656,10 @@ struct ConnectionPlanner::Impl {
           failed = true;
         }
         i = j;
+      }
+      if (failed && endTrapped()) {
+        result.status = ConnectionStatus::NoPath;
+        return true;
       }
       if (failed) continue;  // route round the stretch that could not be repaired (or the edge found blocked)
       result.repairs = repairs;

@@ -166,6 +166,7 @@ struct ManipulationPlanner::Impl {
     q.object = object;
     q.budgetSeconds = kQueryBudget;
     q.rrtIterations = kQueryRrtIterations;
+    q.trappedEndRepairs = certifying ? 0 : settings.queryTrappedRepairs;  // the route's re-plans try on
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;

@@ -75,6 +75,12 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "route's re-planning (0 = no limit, as in the paper)",
        [](const PlannerSettings& s) { return double(s.trappedEndFailures); },
        [](PlannerSettings& s, double v) { s.trappedEndFailures = int(v); }},
+      {"query_trapped_repairs", K::Integer, 0, 1e6,
+       "failed RRT-Connect repairs of one transit/transfer query whose tree rooted at the same end of it never "
+       "grew, after which that query gives up while the graph expands (0 = no limit: it routes round each "
+       "unrepaired stretch until its budget is spent)",
+       [](const PlannerSettings& s) { return double(s.queryTrappedRepairs); },
+       [](PlannerSettings& s, double v) { s.queryTrappedRepairs = int(v); }},
   };
   return table;
 }

@@ -148,6 +148,49 @@ TEST_F(PlannerDoor, ImpossibleQueryFailsClearly) {
   EXPECT_EQ(t.status, ConnectionStatus::Timeout);
 }
 
+TEST_F(PlannerDoor, GivesUpOnATrappedStart) {
+  // The disc starts in the corner of the wall and the edge of the map (y = 0), under the box,
+  // whose bottom face is half a millimetre above the disc: the only free ways out run west
+  // along that edge, within a milliradian of it, so RRT-Connect's tree at the start never grows,
+  // and each route the search tries next needs one more repair from it.
+  const ObjectState box = boxAt(4.15, 0.4005);
+  const VectorX slot = xy(4.39, 0.0002);
+  ASSERT_TRUE(ctx->valid(slot, box)) << ctx->lastCollision();
+  auto query = [&](int trappedEndRepairs) {
+    ConnectionQuery q;
+    q.from = slot;
+    q.to = xy(8, 2);
+    q.object = box;
+    q.rrtIterations = 300;
+    q.trappedEndRepairs = trappedEndRepairs;
+    const std::uint64_t rrtCalls = planner->stats().rrtCalls;
+    const ConnectionResult r = planner->plan(q, *ctx, StopCondition());
+    return std::make_pair(r, planner->stats().rrtCalls - rrtCalls);
+  };
+  const auto [limited, limitedCalls] = query(2);
+  EXPECT_EQ(limited.status, ConnectionStatus::NoPath);
+  EXPECT_TRUE(limited.fromTrapped);
+  EXPECT_FALSE(limited.toTrapped);
+  EXPECT_FALSE(limited.fallback);
+  EXPECT_EQ(limitedCalls, 2u);
+  // Without the limit the query routes round each unrepaired stretch until the roadmap has no
+  // path left, then hands the whole query to RRT-Connect, trapped at the start as well.
+  const auto [unlimited, unlimitedCalls] = query(0);
+  EXPECT_EQ(unlimited.status, ConnectionStatus::NoPath);
+  EXPECT_TRUE(unlimited.fallback);
+  EXPECT_GT(unlimitedCalls, limitedCalls);
+  EXPECT_GT(unlimited.checks, limited.checks);
+  // A query whose ends are free is not cut short: the stretch the box in the door blocks is repaired.
+  ConnectionQuery door;
+  door.from = xy(2, 5);
+  door.to = xy(8, 5);
+  door.object = boxAt(5.0, 4.85);
+  door.trappedEndRepairs = 1;
+  const ConnectionResult r = planner->plan(door, *ctx, StopCondition());
+  ASSERT_EQ(r.status, ConnectionStatus::Solved);
+  EXPECT_GE(r.repairs, 1);
+}
+
 TEST_F(PlannerDoor, RejectsInvalidEnds) {
   const ObjectState box = boxAt(3.0, 3.0);
   EXPECT_EQ(plan(xy(3, 3), xy(8, 5), box).status, ConnectionStatus::InvalidStart);   // inside the box

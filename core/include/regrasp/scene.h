@@ -71,6 +71,7 @@ struct PlannerSettings {
   double extension = 0.0;      // share of expansions that grow a component along a Type1 path (0: paper)
   int queryChecks = 50000;     // motion states (checked or certified free) one transit/transfer query may cover while expanding
   int trappedEndFailures = 0;  // failed queries trapped at one end after which that end is not tried again (0: no limit)
+  int queryTrappedRepairs = 2; // failed repairs trapped at one end after which an expansion query gives up (0: no limit)
 };
 
 /// Loaded scene; never modified after loadScene returns.

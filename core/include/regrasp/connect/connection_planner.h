@@ -28,6 +28,10 @@ struct ConnectionQuery {
   ObjectState object;
   double budgetSeconds = 10.0; // wall-clock budget of the whole query
   int rrtIterations = 0;       // per RRT-Connect call; <= 0: settings.rrtMaxIterations
+  /// Failed repairs that rooted a tree at one query end which never grew, after which the query
+  /// gives up (0: no limit). Such an end has no free extension at RRT-Connect's range, and every
+  /// further route from it needs one more repair from it.
+  int trappedEndRepairs = 0;
   /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
   /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
   double escapeDistance = 0.08;
