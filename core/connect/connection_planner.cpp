@@ -118,6 +118,7 @@ struct ConnectionPlanner::Impl {
   // resets those alone: most queries touch a handful of the roadmap's thousands of edges.
   std::vector<int> dirtyEdges, dirtyNodes;
   int fromTraps = 0, toTraps = 0;  // this query's failed repairs trapped at each end
+  std::vector<std::pair<int, int>> failedStretches;  // ends of this query's unrepaired stretches
   bool resetAll = true;  // the roadmap is new: every entry is reset
   VectorX arms;                       // lever arms of this query's resolution
   std::vector<char> continuous;
@@ -184,6 +185,7 @@ struct ConnectionPlanner::Impl {
     dirtyEdges.clear();
     dirtyNodes.clear();
     fromTraps = toTraps = 0;
+    failedStretches.clear();
     progressUsed = 0;
     arms = motion.leverArms(query->object);
     continuous.resize(arms.size());
@@ -573,6 +575,23 @@ struct ConnectionPlanner::Impl {
       ++toTraps;
     }
   }
+  /// The stretch u ... v lies, end to end, within query->failedStretchRadius of one this query
+  /// failed to repair.
+  bool nearFailedStretch(int u, int v) const {
+    const double r = query->failedStretchRadius;
+    if (!(r > 0.0)) return false;
+    const RobotModel& model = world.scene().robot;
+    auto near = [&](int x, int y) { return model.distance(vertex(x), vertex(y)) < r; };
+    return std::any_of(failedStretches.begin(), failedStretches.end(), [&](const std::pair<int, int>& f) {
+      return (near(u, f.first) && near(v, f.second)) || (near(u, f.second) && near(v, f.first));
+    });
+  }
+  void unrepairable(const std::vector<int>& edges, int i, int j) {
+    for (int m = i; m < j; ++m) {
+      dirty(edges[m]);
+      edgeLabel[edges[m]] = EdgeLabel::Unrepairable;
+    }
+  }
   bool endTrapped() const {
     return query->trappedEndRepairs > 0 && std::max(fromTraps, toTraps) >= query->trappedEndRepairs;
   }
@@ -640,6 +659,12 @@ struct ConnectionPlanner::Impl {
         }
         int j = i;  // the stretch covers edges [i, j)
         while (j < k && blocked(edges[j])) ++j;  // an edge into an invalid node is blocked too
+        if (nearFailedStretch(vertices[i], vertices[j])) {
+          unrepairable(edges, i, j);
+          failed = true;
+          i = j;
+          continue;
+        }
         RrtConnectResult r = rrt(vertex(vertices[i]), vertex(vertices[j]), stop);
         trapped(r, i == 0, j == k);
         if (r.solved() && fine(r.path)) {
@@ -649,10 +674,8 @@ struct ConnectionPlanner::Impl {
           result.status = stopStatus(stop);
           return true;
         } else {
-          for (int m = i; m < j; ++m) {
-            dirty(edges[m]);
-            edgeLabel[edges[m]] = EdgeLabel::Unrepairable;
-          }
+          failedStretches.emplace_back(vertices[i], vertices[j]);
+          unrepairable(edges, i, j);
           failed = true;
         }
         i = j;

@@ -167,6 +167,7 @@ struct ManipulationPlanner::Impl {
     q.budgetSeconds = kQueryBudget;
     q.rrtIterations = kQueryRrtIterations;
     q.trappedEndRepairs = certifying ? 0 : settings.queryTrappedRepairs;  // the route's re-plans try on
+    q.failedStretchRadius = certifying ? 0.0 : settings.queryRepairRadius;
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;

@@ -81,6 +81,12 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "unrepaired stretch until its budget is spent)",
        [](const PlannerSettings& s) { return double(s.queryTrappedRepairs); },
        [](PlannerSettings& s, double v) { s.queryTrappedRepairs = int(v); }},
+      {"query_repair_radius", K::Real, 0.0, 10.0,
+       "distance (rad, joint space, as rrt_range) within which, end to end, a blocked stretch of a transit/transfer "
+       "query lies from one that query failed to repair, so that it is not repaired but presumed to fail alike, "
+       "while the graph expands (0 = every stretch is tried)",
+       [](const PlannerSettings& s) { return s.queryRepairRadius; },
+       [](PlannerSettings& s, double v) { s.queryRepairRadius = v; }},
   };
   return table;
 }

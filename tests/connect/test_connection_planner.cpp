@@ -191,6 +191,42 @@ TEST_F(PlannerDoor, GivesUpOnATrappedStart) {
   EXPECT_GE(r.repairs, 1);
 }
 
+TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
+  // The box in the middle of the door leaves two gaps exactly as wide as the disc: nothing
+  // passes. Each route the search finds crosses the door on blocked edges; once RRT-Connect has
+  // failed to repair one crossing, the crossings whose ends lie near that one's are presumed to
+  // fail alike.
+  const ObjectState box = boxAt(5.0, 5.0);
+  auto query = [&](double radius) {
+    ConnectionQuery q;
+    q.from = xy(2, 5);
+    q.to = xy(8, 5);
+    q.object = box;
+    q.rrtIterations = 300;
+    q.failedStretchRadius = radius;
+    const std::uint64_t rrtCalls = planner->stats().rrtCalls;
+    const ConnectionResult r = planner->plan(q, *ctx, StopCondition());
+    return std::make_pair(r, planner->stats().rrtCalls - rrtCalls);
+  };
+  const auto [every, everyCalls] = query(0.0);
+  const auto [skipping, skippingCalls] = query(1.0);
+  EXPECT_EQ(every.status, ConnectionStatus::NoPath);
+  EXPECT_EQ(skipping.status, ConnectionStatus::NoPath);
+  EXPECT_GE(everyCalls, 3u);
+  EXPECT_LT(skippingCalls, everyCalls);
+  EXPECT_LT(skipping.checks, every.checks);
+  // Where a repair succeeds nothing is skipped: the box leaving a channel is repaired round.
+  ConnectionQuery door;
+  door.from = xy(2, 5);
+  door.to = xy(8, 5);
+  door.object = boxAt(5.0, 4.85);
+  door.failedStretchRadius = 1.0;
+  const ConnectionResult r = planner->plan(door, *ctx, StopCondition());
+  ASSERT_EQ(r.status, ConnectionStatus::Solved);
+  EXPECT_GE(r.repairs, 1);
+  EXPECT_TRUE(valid(r, door.object));
+}
+
 TEST_F(PlannerDoor, RejectsInvalidEnds) {
   const ObjectState box = boxAt(3.0, 3.0);
   EXPECT_EQ(plan(xy(3, 3), xy(8, 5), box).status, ConnectionStatus::InvalidStart);   // inside the box

@@ -32,6 +32,10 @@ struct ConnectionQuery {
   /// gives up (0: no limit). Such an end has no free extension at RRT-Connect's range, and every
   /// further route from it needs one more repair from it.
   int trappedEndRepairs = 0;
+  /// A blocked stretch whose ends both lie within this distance (joint space, as rrt_range) of
+  /// the ends of a stretch that this query failed to repair is not repaired but presumed to fail
+  /// alike (0: every stretch is tried). The search then routes round the whole neighbourhood.
+  double failedStretchRadius = 0.0;
   /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
   /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
   double escapeDistance = 0.08;
