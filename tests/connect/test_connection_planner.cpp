@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "connect_fixtures.h"
@@ -33,6 +34,30 @@ struct PlannerDoor : PlanarDoor {
     q.budgetSeconds = budget;
     q.rrtIterations = iterations;
     return planner->plan(q, *ctx, StopCondition());
+  }
+  static ConnectionQuery query(const VectorX& a, const VectorX& b, const ObjectState& object, int rrtIterations = 0) {
+    ConnectionQuery q;
+    q.from = a;
+    q.to = b;
+    q.object = object;
+    q.rrtIterations = rrtIterations;
+    return q;
+  }
+  /// The query's result and the RRT-Connect calls it made.
+  std::pair<ConnectionResult, std::uint64_t> planCounted(const ConnectionQuery& q) {
+    const std::uint64_t before = planner->stats().rrtCalls;
+    ConnectionResult r = planner->plan(q, *ctx, StopCondition());
+    return {std::move(r), planner->stats().rrtCalls - before};
+  }
+  /// The box in the door leaves a channel that only a repair finds: solved with the query's
+  /// limits as `option` sets them.
+  void expectChannelRepaired(const std::function<void(ConnectionQuery&)>& option) {
+    ConnectionQuery q = query(xy(2, 5), xy(8, 5), boxAt(5.0, 4.85));
+    option(q);
+    const ConnectionResult r = planner->plan(q, *ctx, StopCondition());
+    ASSERT_EQ(r.status, ConnectionStatus::Solved);
+    EXPECT_GE(r.repairs, 1);
+    EXPECT_TRUE(valid(r, q.object));
   }
   ::testing::AssertionResult valid(const ConnectionResult& r, const ObjectState& object) {
     std::string why;
@@ -156,18 +181,12 @@ TEST_F(PlannerDoor, GivesUpOnATrappedStart) {
   const ObjectState box = boxAt(4.15, 0.4005);
   const VectorX slot = xy(4.39, 0.0002);
   ASSERT_TRUE(ctx->valid(slot, box)) << ctx->lastCollision();
-  auto query = [&](int trappedEndRepairs) {
-    ConnectionQuery q;
-    q.from = slot;
-    q.to = xy(8, 2);
-    q.object = box;
-    q.rrtIterations = 300;
+  auto fromSlot = [&](int trappedEndRepairs) {
+    ConnectionQuery q = query(slot, xy(8, 2), box, 300);
     q.trappedEndRepairs = trappedEndRepairs;
-    const std::uint64_t rrtCalls = planner->stats().rrtCalls;
-    const ConnectionResult r = planner->plan(q, *ctx, StopCondition());
-    return std::make_pair(r, planner->stats().rrtCalls - rrtCalls);
+    return planCounted(q);
   };
-  const auto [limited, limitedCalls] = query(2);
+  const auto [limited, limitedCalls] = fromSlot(2);
   EXPECT_EQ(limited.status, ConnectionStatus::NoPath);
   EXPECT_TRUE(limited.fromTrapped);
   EXPECT_FALSE(limited.toTrapped);
@@ -175,20 +194,13 @@ TEST_F(PlannerDoor, GivesUpOnATrappedStart) {
   EXPECT_EQ(limitedCalls, 2u);
   // Without the limit the query routes round each unrepaired stretch until the roadmap has no
   // path left, then hands the whole query to RRT-Connect, trapped at the start as well.
-  const auto [unlimited, unlimitedCalls] = query(0);
+  const auto [unlimited, unlimitedCalls] = fromSlot(0);
   EXPECT_EQ(unlimited.status, ConnectionStatus::NoPath);
   EXPECT_TRUE(unlimited.fallback);
   EXPECT_GT(unlimitedCalls, limitedCalls);
   EXPECT_GT(unlimited.checks, limited.checks);
-  // A query whose ends are free is not cut short: the stretch the box in the door blocks is repaired.
-  ConnectionQuery door;
-  door.from = xy(2, 5);
-  door.to = xy(8, 5);
-  door.object = boxAt(5.0, 4.85);
-  door.trappedEndRepairs = 1;
-  const ConnectionResult r = planner->plan(door, *ctx, StopCondition());
-  ASSERT_EQ(r.status, ConnectionStatus::Solved);
-  EXPECT_GE(r.repairs, 1);
+  // A query whose ends are free is not cut short.
+  expectChannelRepaired([](ConnectionQuery& q) { q.trappedEndRepairs = 1; });
 }
 
 TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
@@ -197,34 +209,20 @@ TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
   // failed to repair one crossing, the crossings whose ends lie near that one's are presumed to
   // fail alike.
   const ObjectState box = boxAt(5.0, 5.0);
-  auto query = [&](double radius) {
-    ConnectionQuery q;
-    q.from = xy(2, 5);
-    q.to = xy(8, 5);
-    q.object = box;
-    q.rrtIterations = 300;
+  auto throughDoor = [&](double radius) {
+    ConnectionQuery q = query(xy(2, 5), xy(8, 5), box, 300);
     q.failedStretchRadius = radius;
-    const std::uint64_t rrtCalls = planner->stats().rrtCalls;
-    const ConnectionResult r = planner->plan(q, *ctx, StopCondition());
-    return std::make_pair(r, planner->stats().rrtCalls - rrtCalls);
+    return planCounted(q);
   };
-  const auto [every, everyCalls] = query(0.0);
-  const auto [skipping, skippingCalls] = query(1.0);
+  const auto [every, everyCalls] = throughDoor(0.0);
+  const auto [skipping, skippingCalls] = throughDoor(1.0);
   EXPECT_EQ(every.status, ConnectionStatus::NoPath);
   EXPECT_EQ(skipping.status, ConnectionStatus::NoPath);
   EXPECT_GE(everyCalls, 3u);
   EXPECT_LT(skippingCalls, everyCalls);
   EXPECT_LT(skipping.checks, every.checks);
-  // Where a repair succeeds nothing is skipped: the box leaving a channel is repaired round.
-  ConnectionQuery door;
-  door.from = xy(2, 5);
-  door.to = xy(8, 5);
-  door.object = boxAt(5.0, 4.85);
-  door.failedStretchRadius = 1.0;
-  const ConnectionResult r = planner->plan(door, *ctx, StopCondition());
-  ASSERT_EQ(r.status, ConnectionStatus::Solved);
-  EXPECT_GE(r.repairs, 1);
-  EXPECT_TRUE(valid(r, door.object));
+  // Where a repair succeeds nothing is skipped.
+  expectChannelRepaired([](ConnectionQuery& q) { q.failedStretchRadius = 1.0; });
 }
 
 TEST_F(PlannerDoor, RejectsInvalidEnds) {
