@@ -25,16 +25,6 @@ struct PlannerDoor : PlanarDoor {
     planner = std::make_unique<ConnectionPlanner>(*world, scene->planner, 11);
     planner->buildStaticRoadmap(*ctx, StopCondition());
   }
-  ConnectionResult plan(const VectorX& a, const VectorX& b, const ObjectState& object, double budget = 30.0,
-                        int iterations = 5000) {
-    ConnectionQuery q;
-    q.from = a;
-    q.to = b;
-    q.object = object;
-    q.budgetSeconds = budget;
-    q.rrtIterations = iterations;
-    return planner->plan(q, *ctx, StopCondition());
-  }
   static ConnectionQuery query(const VectorX& a, const VectorX& b, const ObjectState& object, int rrtIterations = 0) {
     ConnectionQuery q;
     q.from = a;
@@ -42,6 +32,12 @@ struct PlannerDoor : PlanarDoor {
     q.object = object;
     q.rrtIterations = rrtIterations;
     return q;
+  }
+  ConnectionResult plan(const VectorX& a, const VectorX& b, const ObjectState& object, double budget = 30.0,
+                        int iterations = 5000) {
+    ConnectionQuery q = query(a, b, object, iterations);
+    q.budgetSeconds = budget;
+    return planner->plan(q, *ctx, StopCondition());
   }
   /// The query's result and the RRT-Connect calls it made.
   std::pair<ConnectionResult, std::uint64_t> planCounted(const ConnectionQuery& q) {
