@@ -118,6 +118,7 @@ struct ConnectionPlanner::Impl {
   // resets those alone: most queries touch a handful of the roadmap's thousands of edges.
   std::vector<int> dirtyEdges, dirtyNodes;
   int fromTraps = 0, toTraps = 0;  // this query's failed repairs trapped at each end
+  int failedRepairs = 0;           // and its failed repairs of any kind
   std::vector<std::pair<int, int>> failedStretches;  // ends of this query's unrepaired stretches
   bool resetAll = true;  // the roadmap is new: every entry is reset
   VectorX arms;                       // lever arms of this query's resolution
@@ -184,7 +185,7 @@ struct ConnectionPlanner::Impl {
     }
     dirtyEdges.clear();
     dirtyNodes.clear();
-    fromTraps = toTraps = 0;
+    fromTraps = toTraps = failedRepairs = 0;
     failedStretches.clear();
     progressUsed = 0;
     arms = motion.leverArms(query->object);
@@ -592,8 +593,10 @@ struct ConnectionPlanner::Impl {
       edgeLabel[edges[m]] = EdgeLabel::Unrepairable;
     }
   }
-  bool endTrapped() const {
-    return query->trappedEndRepairs > 0 && std::max(fromTraps, toTraps) >= query->trappedEndRepairs;
+  /// The query's limits on failed repairs (trapped at one end, or of any kind) are reached.
+  bool givesUp() const {
+    return (query->trappedEndRepairs > 0 && std::max(fromTraps, toTraps) >= query->trappedEndRepairs) ||
+           (query->failedRepairs > 0 && failedRepairs >= query->failedRepairs);
   }
 
   /// The motion a -> b at the path validator's resolution (half the planning step; Full scope):
@@ -675,12 +678,13 @@ struct ConnectionPlanner::Impl {
           return true;
         } else {
           failedStretches.emplace_back(vertices[i], vertices[j]);
+          ++failedRepairs;
           unrepairable(edges, i, j);
           failed = true;
         }
         i = j;
       }
-      if (failed && endTrapped()) {
+      if (failed && givesUp()) {
         result.status = ConnectionStatus::NoPath;
         return true;
       }

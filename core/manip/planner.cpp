@@ -168,6 +168,11 @@ struct ManipulationPlanner::Impl {
     q.rrtIterations = kQueryRrtIterations;
     q.trappedEndRepairs = certifying ? 0 : settings.queryTrappedRepairs;  // the route's re-plans try on
     q.failedStretchRadius = certifying ? 0.0 : settings.queryRepairRadius;
+    // A held object leaves a repair little room: of MobM's transfers that solved (seeds 1-20), 89 %
+    // needed no failed repair first, while failed transfers cost 49 % of the query checks, two
+    // thirds of that carrying the frame to the far side of the wall, which it cannot pass. Transits
+    // keep routing round theirs: the robot crossing the tunnel needs up to 7 failed repairs first.
+    q.failedRepairs = certifying || object.kind != ObjectState::Kind::Grasped ? 0 : settings.transferFailedRepairs;
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
     const std::uint64_t checksBefore = ctx.counters.checks;

@@ -87,6 +87,11 @@ const std::vector<ParameterDecl>& plannerParameters() {
        "while the graph expands (0 = every stretch is tried)",
        [](const PlannerSettings& s) { return s.queryRepairRadius; },
        [](PlannerSettings& s, double v) { s.queryRepairRadius = v; }},
+      {"transfer_failed_repairs", K::Integer, 0, 1e6,
+       "failed RRT-Connect repairs of one transfer query after which it gives up while the graph expands: a "
+       "held object leaves repairs little room, and transits keep routing round theirs (0 = no limit)",
+       [](const PlannerSettings& s) { return double(s.transferFailedRepairs); },
+       [](PlannerSettings& s, double v) { s.transferFailedRepairs = int(v); }},
   };
   return table;
 }

@@ -221,6 +221,26 @@ TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
   expectChannelRepaired([](ConnectionQuery& q) { q.failedStretchRadius = 1.0; });
 }
 
+TEST_F(PlannerDoor, GivesUpAfterItsFailedRepairs) {
+  // The door closed by the box, as above: every crossing needs a repair, and none succeeds.
+  const ObjectState box = boxAt(5.0, 5.0);
+  auto throughDoor = [&](int failedRepairs) {
+    ConnectionQuery q = query(xy(2, 5), xy(8, 5), box, 300);
+    q.failedRepairs = failedRepairs;
+    return planCounted(q);
+  };
+  const auto [once, onceCalls] = throughDoor(1);
+  EXPECT_EQ(once.status, ConnectionStatus::NoPath);
+  EXPECT_FALSE(once.fallback);
+  EXPECT_EQ(onceCalls, 1u);
+  const auto [unlimited, unlimitedCalls] = throughDoor(0);
+  EXPECT_EQ(unlimited.status, ConnectionStatus::NoPath);
+  EXPECT_GE(unlimitedCalls, 3u);
+  EXPECT_GT(unlimited.checks, once.checks);
+  // A repair that succeeds is not a failure.
+  expectChannelRepaired([](ConnectionQuery& q) { q.failedRepairs = 1; });
+}
+
 TEST_F(PlannerDoor, RejectsInvalidEnds) {
   const ObjectState box = boxAt(3.0, 3.0);
   EXPECT_EQ(plan(xy(3, 3), xy(8, 5), box).status, ConnectionStatus::InvalidStart);   // inside the box

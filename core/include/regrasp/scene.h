@@ -73,6 +73,7 @@ struct PlannerSettings {
   int trappedEndFailures = 0;  // failed queries trapped at one end after which that end is not tried again (0: no limit)
   int queryTrappedRepairs = 2; // failed repairs trapped at one end after which an expansion query gives up (0: no limit)
   double queryRepairRadius = 0.5;  // rad: an expansion query skips repairs this near, end to end, one it failed (0: none skipped)
+  int transferFailedRepairs = 1;   // failed repairs after which an expansion transfer query gives up (0: no limit)
 };
 
 /// Loaded scene; never modified after loadScene returns.

@@ -36,6 +36,8 @@ struct ConnectionQuery {
   /// the ends of a stretch that this query failed to repair is not repaired but presumed to fail
   /// alike (0: every stretch is tried). The search then routes round the whole neighbourhood.
   double failedStretchRadius = 0.0;
+  /// Failed repairs of any kind after which the query gives up (0: no limit).
+  int failedRepairs = 0;
   /// Escape configurations tried at both ends (m; 0 = none): the tool backed out along its -z
   /// axis (transit: the ends grasp the resting object) or lifted along world +z (transfer).
   double escapeDistance = 0.08;
