@@ -37,6 +37,18 @@ int ManipulationGraph::addEdge(MgEdge edge) {
   return id;
 }
 
+void ManipulationGraph::removeEdge(int id) {
+  edges_.erase(edges_.begin() + id);
+  // Union-find cannot split: components and adjacency are rebuilt from the edges left, in the
+  // order they were added, so representatives stay the smallest node ids.
+  std::vector<MgEdge> edges = std::move(edges_);
+  edges_.clear();
+  for (auto& a : adjacency_) a.clear();
+  for (std::size_t n = 0; n < parent_.size(); ++n) parent_[n] = static_cast<int>(n);
+  components_ = static_cast<int>(nodes_.size());
+  for (auto& e : edges) addEdge(std::move(e));
+}
+
 int ManipulationGraph::component(int node) const { return find(node); }
 
 std::vector<std::vector<int>> ManipulationGraph::componentMembers() const {

@@ -67,6 +67,39 @@ TEST(ManipulationGraph, ComponentsMergeAndRoutesFollowEdges) {
   EXPECT_FALSE(g.shortestRoute({0}, {3}));
 }
 
+TEST(ManipulationGraph, RemovingAnEdgeSplitsItsComponentAndReroutes) {
+  // 0 - 1 - 2 in a line, and 0 - 2 directly but dearer: dropping 0 - 1 leaves 1 on its own,
+  // and the route from 0 to 2 takes the dear edge; dropping that one too splits 0 from 2.
+  ManipulationGraph g;
+  for (int i = 0; i < 3; ++i) g.addNode(MgNode{});
+  auto edge = [&](int a, int b, double cost) {
+    MgEdge e;
+    e.a = a;
+    e.b = b;
+    e.cost = cost;
+    return g.addEdge(e);
+  };
+  edge(0, 1, 1.0);
+  edge(1, 2, 1.0);
+  edge(0, 2, 5.0);
+  ASSERT_EQ(g.componentCount(), 1);
+  ASSERT_EQ(g.shortestRoute({0}, {2})->edges.size(), 2u);
+  g.removeEdge(0);
+  ASSERT_EQ(g.edges().size(), 2u);
+  EXPECT_EQ(g.edges()[0].a, 1);  // the later edges moved down
+  EXPECT_EQ(g.componentCount(), 1);
+  auto route = g.shortestRoute({0}, {2});
+  ASSERT_TRUE(route);
+  ASSERT_EQ(route->edges.size(), 1u);
+  EXPECT_EQ(route->edges[0].first, 1);  // 0 - 2, now edge 1
+  g.removeEdge(1);
+  EXPECT_EQ(g.componentCount(), 2);
+  EXPECT_TRUE(g.connected(1, 2));
+  EXPECT_FALSE(g.connected(0, 2));
+  EXPECT_EQ(g.component(2), 1);  // the smallest id of its component
+  EXPECT_FALSE(g.shortestRoute({0}, {2}));
+}
+
 TEST(ManipulationPlanner, SolvesTheWallSceneWithAValidPath) {
   const PlanResult& r = wallSolution();
   ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;

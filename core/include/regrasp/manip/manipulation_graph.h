@@ -38,6 +38,8 @@ class ManipulationGraph {
 public:
   int addNode(const MgNode& node);
   int addEdge(MgEdge edge);  // merges the two components
+  /// Drops edge `id` (later edges' ids shift down by one) and splits the components it joined.
+  void removeEdge(int id);
   const std::vector<MgNode>& nodes() const { return nodes_; }
   const std::vector<MgEdge>& edges() const { return edges_; }
   int component(int node) const;  // representative: smallest node id of the component
