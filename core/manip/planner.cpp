@@ -75,6 +75,7 @@ struct ManipulationPlanner::Impl {
   bool roadmapReady = false, anchorsReady = false;
   bool validatorResolution = false;  // connection queries re-check their paths at the validator's step
   int replanned = 0;                  // route motions certify() planned again
+  int droppedEdges = 0;               // route edges dropped: a motion of theirs the route could not use
   bool certifying = false;            // in certify(): its re-plans get kCertifyBudget query budgets
   // Query ends (configuration and object state) that failed queries left trapped, and whether a
   // query from them ever succeeded (settings.trappedEndFailures).
@@ -813,7 +814,8 @@ struct ManipulationPlanner::Impl {
   // are checked at the validator's resolution here, and one that fails there (a finger grazing
   // the object between two states a step apart) is planned again at that resolution. From here
   // on every query checks its result that way (smoothing included).
-  std::optional<std::string> certify(std::vector<Segment>& segs) {
+  // On failure, `unplanned` is the motion that could not be re-planned.
+  std::optional<std::string> certify(std::vector<Segment>& segs, std::pair<VectorX, VectorX>& unplanned) {
     validatorResolution = true;
     certifying = true;
     const auto done = [this](std::optional<std::string> why) {
@@ -832,9 +834,12 @@ struct ManipulationPlanner::Impl {
         }
         ++replanned;
         auto m = motion(seg.waypoints[w - 1], seg.waypoints[w], object, false);
-        if (!m) return done("segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
-                            ": not valid at the validator's resolution and not re-planned there within " +
-                            std::to_string(kCertifyBudget * settings.queryChecks) + " motion states");
+        if (!m) {
+          unplanned = {seg.waypoints[w - 1], seg.waypoints[w]};
+          return done("segment " + std::to_string(k) + ", motion after waypoint " + std::to_string(w - 1) +
+                      ": not valid at the validator's resolution and not re-planned there within " +
+                      std::to_string(kCertifyBudget * settings.queryChecks) + " motion states");
+        }
         out.insert(out.end(), m->begin() + 1, m->end());
       }
       seg.waypoints = std::move(out);
@@ -956,6 +961,47 @@ struct ManipulationPlanner::Impl {
     return stop() ? PlannerStatus::Timeout : otherwise;
   }
 
+  // Why the expansion ended without connecting start and goal.
+  std::string expansionFailure(PlannerStatus built) const {
+    std::string why = built == PlannerStatus::NotConnected ? problem : "";
+    if (built == PlannerStatus::Exhausted)
+      why += "roadmap expansion: " + std::to_string(settings.ntry) + " consecutive failed expansions (coverage " +
+             std::to_string(1.0 - 1.0 / settings.ntry) + ") with start and goal in different components";
+    else if (built != PlannerStatus::NotConnected)
+      why += std::string("roadmap expansion: ") + (built == PlannerStatus::Aborted ? "stopped" : "time limit reached") +
+             " before start and goal were connected (" + std::to_string(graph.componentCount()) + " components, " +
+             std::to_string(graph.nodes().size()) + " nodes)";
+    if (droppedEdges > 0)
+      why += " (" + std::to_string(droppedEdges) + " route edges dropped whose motions the route could not use)";
+    return why;
+  }
+
+  // The route's motions, anchor links included, into segs, and where each route edge's motions begin
+  // (edgeStarts[i]: index in segs of edge i's first segment); -1, or the Type1 edge whose
+  // dichotomic transform did not converge.
+  int transformRoute(const ManipulationGraph::Route& route, std::vector<Segment>& segs, std::vector<std::size_t>& edgeStarts) {
+    segs.assign(1, anchorLinks.at(route.first));
+    edgeStarts.clear();
+    for (const auto& [eid, forward] : route.edges) {
+      edgeStarts.push_back(segs.size());
+      if (!edgeSegments(graph.edges()[eid], forward, segs)) return eid;
+    }
+    edgeStarts.push_back(segs.size());
+    segs.push_back(anchorLinks.at(route.last));
+    return -1;
+  }
+
+  // The route edge whose motions (segs[edgeStarts[i]] up to edgeStarts[i + 1], before merging)
+  // hold the motion a -> b; -1 when an anchor link holds it.
+  static int edgeHolding(const ManipulationGraph::Route& route, const std::vector<Segment>& segs,
+                         const std::vector<std::size_t>& edgeStarts, const VectorX& a, const VectorX& b) {
+    for (std::size_t i = 0; i < route.edges.size(); ++i)
+      for (std::size_t k = edgeStarts[i]; k < edgeStarts[i + 1]; ++k)
+        for (std::size_t w = 1; w < segs[k].waypoints.size(); ++w)
+          if (segs[k].waypoints[w - 1] == a && segs[k].waypoints[w] == b) return route.edges[i].first;
+    return -1;
+  }
+
   PlanResult solve(const StopCondition& outer) {
     PlanResult result;
     result.start = scene->start;
@@ -972,38 +1018,44 @@ struct ManipulationPlanner::Impl {
     if (auto p = checkQueryState(scene->start); !p.empty()) return fail(PlannerStatus::InvalidStart, "start state " + p);
     if (auto p = checkQueryState(scene->goal); !p.empty()) return fail(PlannerStatus::InvalidGoal, "goal state " + p);
     stage("expanding");
-    const PlannerStatus built = build(until, true);
-    if (built != PlannerStatus::Solved) {
-      std::string why = built == PlannerStatus::NotConnected ? problem : "";
-      if (built == PlannerStatus::Exhausted)
-        why += "roadmap expansion: " + std::to_string(settings.ntry) + " consecutive failed expansions (coverage " +
-               std::to_string(1.0 - 1.0 / settings.ntry) + ") with start and goal in different components";
-      else if (built != PlannerStatus::NotConnected)
-        why += std::string("roadmap expansion: ") + (built == PlannerStatus::Aborted ? "stopped" : "time limit reached") +
-               " before start and goal were connected (" + std::to_string(graph.componentCount()) + " components, " +
-               std::to_string(graph.nodes().size()) + " nodes)";
-      return fail(built == PlannerStatus::Exhausted ? PlannerStatus::NotConnected : built, why);
-    }
-    stage("query");
-    auto route = graph.shortestRoute(startAnchors, goalAnchors);
-    if (!route) return fail(PlannerStatus::NotConnected, "graph search found no route");
     std::vector<Segment> segs;
-    segs.push_back(anchorLinks.at(route->first));
-    stage("transform");
-    for (const auto& [eid, forward] : route->edges) {
-      if (!edgeSegments(graph.edges()[eid], forward, segs))
+    // A route edge with a motion the route cannot use is dropped, and the graph expands until
+    // start and goal connect again without it: a Type1 path with a piece that no transit/transfer
+    // pair joins within the dichotomy's depth, or a Type2 motion that is not valid at the
+    // validator's resolution and not re-planned there (MobM, seed 67 with
+    // transfer_failed_repairs 1). An anchor link that fails so ends the query.
+    while (true) {
+      const PlannerStatus built = build(until, true);
+      if (built != PlannerStatus::Solved)
+        return fail(built == PlannerStatus::Exhausted ? PlannerStatus::NotConnected : built, expansionFailure(built));
+      stage("query");
+      auto route = graph.shortestRoute(startAnchors, goalAnchors);
+      if (!route) return fail(PlannerStatus::NotConnected, "graph search found no route");
+      stage("transform");
+      std::vector<std::size_t> edgeStarts;
+      const int unconverged = transformRoute(*route, segs, edgeStarts);
+      if (unconverged >= 0 && stop())
         return fail(stoppedOr(PlannerStatus::TransformFailed),
-                    "dichotomic transform of Type1 edge " + std::to_string(eid) + " did not converge within depth " +
-                        std::to_string(kMaxDichotomyDepth));
+                    "stopped during the dichotomic transform of Type1 edge " + std::to_string(unconverged));
+      // Type2 edges carry their motions, so a route of them transforms without polling: Stop is
+      // honoured here rather than left to the certification's first failing motion.
+      if (stop.terminated()) return fail(PlannerStatus::Aborted, "stopped during the dichotomic transform");
+      int drop = unconverged;
+      if (drop < 0) {
+        const std::vector<Segment> unmerged = segs;
+        mergeSegments(segs);
+        stage("certification");
+        std::pair<VectorX, VectorX> unplanned;
+        const auto why = certify(segs, unplanned);
+        if (!why) break;
+        if (stop()) return fail(stoppedOr(PlannerStatus::TransformFailed), *why);
+        drop = edgeHolding(*route, unmerged, edgeStarts, unplanned.first, unplanned.second);
+        if (drop < 0) return fail(PlannerStatus::TransformFailed, *why);
+      }
+      graph.removeEdge(drop);
+      ++droppedEdges;
+      stage("expanding");
     }
-    segs.push_back(anchorLinks.at(route->last));
-    // Type2 edges carry their motions, so a route of them transforms without polling: Stop is
-    // honoured here rather than left to the certification's first failing motion.
-    if (stop.terminated()) return fail(PlannerStatus::Aborted, "stopped during the dichotomic transform");
-    mergeSegments(segs);
-    stage("certification");
-    if (auto why = certify(segs))
-      return fail(stoppedOr(PlannerStatus::TransformFailed), *why);
     const int rawSegments = static_cast<int>(segs.size());
     stage("smoothing");
     // Bounded by its attempts (ShortcutOptions, one pass of re-grasp removal), not by a share of
@@ -1062,6 +1114,7 @@ struct ManipulationPlanner::Impl {
     j["smoothing_checks"] = smoothingChecks;
     j["manipulation_nodes"] = graph.nodes().size();
     j["manipulation_paths"] = graph.edges().size();
+    j["dropped_edges"] = droppedEdges;
     j["components"] = graph.componentCount();
     j["iterations"] = iterations;
     j["regrasps"] = r.path.regrasps();

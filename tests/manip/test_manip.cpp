@@ -348,6 +348,20 @@ TEST(ManipulationPlanner, TrappedEndsAreNotTriedAgainWhileExpanding) {
   EXPECT_LT(limitedChecks, unlimitedChecks);
 }
 
+TEST(ManipulationPlanner, DropsARouteEdgeItCannotCertifyAndPlansOn) {
+  // MobM, seed 67: an edge of the first route holds a motion that is not valid at the
+  // validator's resolution and that certification cannot re-plan there. The planner drops that
+  // edge and expands until another route connects start and goal (before, it returned
+  // transform_failed with most of its time left). The seed is this planner's: a change to what
+  // the expansion checks may certify its first route at once, and then another seed whose
+  // regrasp bench row shows dropped_edges >= 1 replaces it here.
+  auto s = scene("mobm");
+  const PlanResult r = solveSeed1(s, [](PlannerSettings& p) { p.seed = 67; });
+  ASSERT_TRUE(r.solved) << r.status << ": " << r.reason;
+  EXPECT_GE(r.stats.at("dropped_edges").get<int>(), 1);
+  EXPECT_TRUE(PathValidator(s).validate(r).valid);
+}
+
 TEST(ManipulationPlanner, AlphaZeroStillSolvesTheCageMoreSlowly) {
   // Without Type1 (CG∩CP) expansions every component is joined by transit/transfer tests
   // alone: the paper's Figure 10 says it still works, at a higher cost.
