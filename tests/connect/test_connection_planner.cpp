@@ -45,6 +45,14 @@ struct PlannerDoor : PlanarDoor {
     ConnectionResult r = planner->plan(q, *ctx, StopCondition());
     return {std::move(r), planner->stats().rrtCalls - before};
   }
+  /// Through the door closed by the box in its middle, which leaves two gaps exactly as wide as
+  /// the disc: nothing passes, and every crossing is a repair that fails. The query's limits as
+  /// `option` sets them; the result and the RRT-Connect calls.
+  std::pair<ConnectionResult, std::uint64_t> throughClosedDoor(const std::function<void(ConnectionQuery&)>& option) {
+    ConnectionQuery q = query(xy(2, 5), xy(8, 5), boxAt(5.0, 5.0), 300);
+    option(q);
+    return planCounted(q);
+  }
   /// The box in the door leaves a channel that only a repair finds: solved with the query's
   /// limits as `option` sets them.
   void expectChannelRepaired(const std::function<void(ConnectionQuery&)>& option) {
@@ -200,18 +208,11 @@ TEST_F(PlannerDoor, GivesUpOnATrappedStart) {
 }
 
 TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
-  // The box in the middle of the door leaves two gaps exactly as wide as the disc: nothing
-  // passes. Each route the search finds crosses the door on blocked edges; once RRT-Connect has
+  // Each route the search finds crosses the closed door on blocked edges; once RRT-Connect has
   // failed to repair one crossing, the crossings whose ends lie near that one's are presumed to
   // fail alike.
-  const ObjectState box = boxAt(5.0, 5.0);
-  auto throughDoor = [&](double radius) {
-    ConnectionQuery q = query(xy(2, 5), xy(8, 5), box, 300);
-    q.failedStretchRadius = radius;
-    return planCounted(q);
-  };
-  const auto [every, everyCalls] = throughDoor(0.0);
-  const auto [skipping, skippingCalls] = throughDoor(1.0);
+  const auto [every, everyCalls] = throughClosedDoor([](ConnectionQuery& q) { q.failedStretchRadius = 0.0; });
+  const auto [skipping, skippingCalls] = throughClosedDoor([](ConnectionQuery& q) { q.failedStretchRadius = 1.0; });
   EXPECT_EQ(every.status, ConnectionStatus::NoPath);
   EXPECT_EQ(skipping.status, ConnectionStatus::NoPath);
   EXPECT_GE(everyCalls, 3u);
@@ -222,18 +223,11 @@ TEST_F(PlannerDoor, DoesNotRepairAgainNextToAStretchItFailedToRepair) {
 }
 
 TEST_F(PlannerDoor, GivesUpAfterItsFailedRepairs) {
-  // The door closed by the box, as above: every crossing needs a repair, and none succeeds.
-  const ObjectState box = boxAt(5.0, 5.0);
-  auto throughDoor = [&](int failedRepairs) {
-    ConnectionQuery q = query(xy(2, 5), xy(8, 5), box, 300);
-    q.failedRepairs = failedRepairs;
-    return planCounted(q);
-  };
-  const auto [once, onceCalls] = throughDoor(1);
+  const auto [once, onceCalls] = throughClosedDoor([](ConnectionQuery& q) { q.failedRepairs = 1; });
   EXPECT_EQ(once.status, ConnectionStatus::NoPath);
   EXPECT_FALSE(once.fallback);
   EXPECT_EQ(onceCalls, 1u);
-  const auto [unlimited, unlimitedCalls] = throughDoor(0);
+  const auto [unlimited, unlimitedCalls] = throughClosedDoor([](ConnectionQuery& q) { q.failedRepairs = 0; });
   EXPECT_EQ(unlimited.status, ConnectionStatus::NoPath);
   EXPECT_GE(unlimitedCalls, 3u);
   EXPECT_GT(unlimited.checks, once.checks);
