@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 #include <queue>
+#include <stdexcept>
+#include <string>
 
 namespace regrasp {
 
@@ -38,6 +40,8 @@ int ManipulationGraph::addEdge(MgEdge edge) {
 }
 
 void ManipulationGraph::removeEdge(int id) {
+  if (id < 0 || id >= static_cast<int>(edges_.size()))
+    throw std::out_of_range("ManipulationGraph::removeEdge: no edge " + std::to_string(id));
   edges_.erase(edges_.begin() + id);
   // Union-find cannot split: components and adjacency are rebuilt from the edges left, in the
   // order they were added, so representatives stay the smallest node ids.

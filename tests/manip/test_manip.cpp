@@ -98,6 +98,7 @@ TEST(ManipulationGraph, RemovingAnEdgeSplitsItsComponentAndReroutes) {
   EXPECT_FALSE(g.connected(0, 2));
   EXPECT_EQ(g.component(2), 1);  // the smallest id of its component
   EXPECT_FALSE(g.shortestRoute({0}, {2}));
+  EXPECT_THROW(g.removeEdge(1), std::out_of_range);
 }
 
 TEST(ManipulationPlanner, SolvesTheWallSceneWithAValidPath) {
