@@ -172,7 +172,7 @@ struct ManipulationPlanner::Impl {
     // A held object leaves a repair little room: of MobM's transfers that solved (seeds 1-20), 89 %
     // needed no failed repair first, while failed transfers cost 49 % of the query checks, two
     // thirds of that carrying the frame to the far side of the wall, which it cannot pass. Transits
-    // keep routing round theirs: the robot crossing the tunnel needs up to 7 failed repairs first.
+    // keep routing round theirs: the robot crossing the tunnel needs up to 8 failed repairs first.
     q.failedRepairs = certifying || object.kind != ObjectState::Kind::Grasped ? 0 : settings.transferFailedRepairs;
     q.validatorResolution = validatorResolution;
     ++transitTransferPaths;
