@@ -68,8 +68,8 @@ TEST(ManipulationGraph, ComponentsMergeAndRoutesFollowEdges) {
 }
 
 TEST(ManipulationGraph, RemovingAnEdgeSplitsItsComponentAndReroutes) {
-  // 0 - 1 - 2 in a line, and 0 - 2 directly but dearer: dropping 0 - 1 leaves 1 on its own,
-  // and the route from 0 to 2 takes the dear edge; dropping that one too splits 0 from 2.
+  // 0 - 1 - 2 in a line, and 0 - 2 directly but dearer: dropping 0 - 1 keeps one component and
+  // sends the route from 0 to 2 along the dear edge; dropping that one too splits 0 from 1 and 2.
   ManipulationGraph g;
   for (int i = 0; i < 3; ++i) g.addNode(MgNode{});
   auto edge = [&](int a, int b, double cost) {
